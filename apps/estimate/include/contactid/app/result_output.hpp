@@ -1,0 +1,43 @@
+// The estimator's outputs: RESULT.json and SEG.csv (DESIGN.md section 2, a
+// stable contract: keys may be added, never renamed), and the readable
+// summary on stdout.
+#pragma once
+
+#include <iosfwd>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "contactid/estimate/labelled_estimation.hpp"
+#include "contactid/pose.hpp"
+
+namespace contactid::app {
+
+struct RunInfo {
+  std::string task_file;
+  std::vector<std::string> inputs;
+  std::string segmentation_source;  ///< "labels" or "automatic"
+};
+
+/// RESULT.json text: parameters {value, std, source}, segments, rim_points,
+/// circle_fit, plus states (every state's unknowns, R^2, condition number),
+/// windows (per-window estimates), notes and run information.
+std::string result_json(const EstimationResult& result, const std::vector<Trajectory>& inputs,
+                        const RunInfo& info);
+
+/// SEG.csv: header t,state (with an input column when there are several
+/// inputs), one row per sample of every input in order.
+void write_segmentation_csv(std::ostream& out, const EstimationResult& result,
+                            const std::vector<Trajectory>& inputs);
+
+/// Parameters with std and source, beside the truth when given; then the
+/// segments and the notes.
+void print_summary(std::ostream& out, const EstimationResult& result,
+                   const std::vector<std::string>& parameter_order,
+                   const std::optional<std::map<std::string, double>>& truth);
+
+/// {"parameters": {name: value}} of a truth JSON (the simulator's format).
+std::map<std::string, double> read_truth(const std::string& path);
+
+}  // namespace contactid::app

@@ -1,0 +1,177 @@
+// contactid-estimate: geometry of a held object and its environment from a
+// tool-pose stream (DESIGN.md section 2 fixes this command line).
+#include <boost/program_options.hpp>
+#include <fstream>
+#include <iostream>
+
+#include "contactid/app/exit_codes.hpp"
+#include "contactid/app/result_output.hpp"
+#include "contactid/app/task_binding.hpp"
+#include "contactid/errors.hpp"
+#include "contactid/io/pose_io.hpp"
+
+namespace po = boost::program_options;
+using namespace contactid;
+
+namespace {
+
+constexpr const char* kVersion = "contactid-estimate 0.1.0";
+
+struct Options {
+  std::string task;
+  std::vector<std::string> inputs;
+  std::string output;
+  std::string segmentation;
+  std::vector<std::string> plugin_dirs;
+  std::string truth;
+  bool use_labels = false;
+  bool list_plugins = false;
+};
+
+Estimator to_estimator(FitMethod m) {
+  return m == FitMethod::ls ? Estimator::ls : m == FitMethod::tls ? Estimator::tls : Estimator::iv;
+}
+
+EstimationOptions estimation_options(const TaskConfig& task) {
+  EstimationOptions o;
+  o.solve.estimator = to_estimator(task.estimation.estimator);
+  o.solve.rank_tolerance = task.estimation.rank_tolerance;
+  o.solve.max_std = task.estimation.max_std;
+  o.window_solve = o.solve;
+  o.window_solve.estimator = to_estimator(task.segmentation.estimator);
+  o.window = task.segmentation.window;
+  if (task.estimation.circle_fit) {
+    o.point_label = task.estimation.circle_fit->point_label;
+    o.circle_center_x = task.estimation.circle_fit->center_x;
+    o.circle_center_y = task.estimation.circle_fit->center_y;
+    o.circle_radius = task.estimation.circle_fit->radius;
+  }
+  return o;
+}
+
+int run(const Options& opt) {
+  std::vector<std::filesystem::path> dirs(opt.plugin_dirs.begin(), opt.plugin_dirs.end());
+  const Registry registry(dirs);
+  if (opt.list_plugins) {
+    std::cout << format_plugin_list(registry);
+    return app::kOk;
+  }
+  const TaskConfig task = load_task_config(opt.task);
+  for (const auto& w : task.warnings) std::cerr << "warning: " << w << '\n';
+  const std::vector<StateModel> states = app::bind_task(task, registry);
+
+  std::vector<Trajectory> inputs;
+  for (const auto& f : opt.inputs) inputs.push_back(io::read_pose_file(f));
+  if (!opt.use_labels) {
+    std::cerr << "contactid-estimate: automatic segmentation is not available in this version; "
+                 "run with --use-labels on logs that have a 'label' column\n";
+    return app::kNotImplemented;
+  }
+  std::vector<std::vector<PoseMatrix>> poses;
+  for (const auto& t : inputs) poses.push_back(to_matrices(t));
+  const EstimationResult result =
+      estimate_segments(states, poses, segments_from_labels(inputs), estimation_options(task));
+
+  const app::RunInfo info{opt.task, opt.inputs, "labels"};
+  {
+    std::ofstream out(opt.output);
+    if (!out) throw InputError(opt.output, 0, "cannot write the result file");
+    out << app::result_json(result, inputs, info);
+  }
+  if (!opt.segmentation.empty()) {
+    std::ofstream out(opt.segmentation);
+    if (!out) throw InputError(opt.segmentation, 0, "cannot write the segmentation file");
+    app::write_segmentation_csv(out, result, inputs);
+  }
+  std::vector<std::string> order;
+  for (const auto& p : task.parameters) order.push_back(p.name);
+  std::optional<std::map<std::string, double>> truth;
+  if (!opt.truth.empty()) truth = app::read_truth(opt.truth);
+  app::print_summary(std::cout, result, order, truth);
+  std::cout << "wrote " << opt.output
+            << (opt.segmentation.empty() ? "" : " and " + opt.segmentation) << '\n';
+  if (result.parameters.empty()) {
+    std::cerr << "contactid-estimate: not identifiable: no parameter is determined by the data\n";
+    return app::kNotIdentifiable;
+  }
+  return app::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  std::string config_file;
+  po::options_description desc(
+      "Usage: contactid-estimate --task TASK.yaml --input POSES.csv [--input MORE.csv ...]\n"
+      "                          --output RESULT.json [--segmentation SEG.csv] [--plugins DIR]\n"
+      "Exit codes: 0 ok, 2 usage, 3 bad input data, 4 bad task config, 5 not identifiable,\n"
+      "            6 plugin error, 7 mode not available, 1 internal error.\nOptions");
+  desc.add_options()("help,h", "print this help and exit")("version", "print the version and exit")(
+      "task", po::value(&opt.task), "task network (YAML)")(
+      "input", po::value(&opt.inputs)->composing(),
+      "pose stream (CSV or TUM); several are trials of the same peg and hole")(
+      "output", po::value(&opt.output), "RESULT.json to write")(
+      "segmentation", po::value(&opt.segmentation), "SEG.csv to write (t,state per sample)")(
+      "plugins", po::value(&opt.plugin_dirs)->composing(),
+      "extra plugin folder, searched before CONTACTID_PLUGIN_PATH and the installed plugins")(
+      "use-labels", po::bool_switch(&opt.use_labels),
+      "segment by the input's label column instead of automatically")(
+      "truth", po::value(&opt.truth), "truth JSON to print beside the estimates")(
+      "list-plugins", po::bool_switch(&opt.list_plugins),
+      "list the plugins found, from where, and those refused, then exit")(
+      "config", po::value(&config_file), "file of option=value lines (same names as above)");
+  try {
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    if (vm.count("config")) {
+      std::ifstream in(vm["config"].as<std::string>());
+      if (!in) {
+        std::cerr << "contactid-estimate: cannot open --config file '"
+                  << vm["config"].as<std::string>() << "'\n";
+        return app::kUsageError;
+      }
+      po::store(po::parse_config_file(in, desc), vm);
+    }
+    po::notify(vm);
+    if (vm.count("help")) {
+      std::cout << desc << '\n';
+      return app::kOk;
+    }
+    if (vm.count("version")) {
+      std::cout << kVersion << " (plugin ABI " << kPluginAbiVersion << ")\n";
+      return app::kOk;
+    }
+    if (!opt.list_plugins) {
+      std::string missing;
+      if (opt.task.empty()) missing += " --task";
+      if (opt.inputs.empty()) missing += " --input";
+      if (opt.output.empty()) missing += " --output";
+      if (!missing.empty()) {
+        std::cerr << "contactid-estimate: missing" << missing << " (see --help)\n";
+        return app::kUsageError;
+      }
+    }
+  } catch (const po::error& e) {
+    std::cerr << "contactid-estimate: " << e.what() << " (see --help)\n";
+    return app::kUsageError;
+  }
+  try {
+    return run(opt);
+  } catch (const InputError& e) {
+    std::cerr << "contactid-estimate: bad input: " << e.what() << '\n';
+    return app::kInputError;
+  } catch (const ConfigError& e) {
+    std::cerr << "contactid-estimate: bad task config: " << e.what() << '\n';
+    return app::kConfigError;
+  } catch (const PluginError& e) {
+    std::cerr << "contactid-estimate: plugin error: " << e.what() << '\n';
+    return app::kPluginError;
+  } catch (const NotIdentifiable& e) {
+    std::cerr << "contactid-estimate: not identifiable: " << e.what() << '\n';
+    return app::kNotIdentifiable;
+  } catch (const std::exception& e) {
+    std::cerr << "contactid-estimate: internal error: " << e.what() << '\n';
+    return app::kInternalError;
+  }
+}

@@ -1,0 +1,201 @@
+#include "contactid/app/result_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "contactid/errors.hpp"
+
+namespace contactid::app {
+namespace {
+
+using nlohmann::json;
+
+// JSON has no NaN or Inf; a value that is not finite is written as null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json solution_json(const StateEstimate& s, const EstimationResult& r) {
+  json j;
+  j["state"] = s.state;
+  j["segments"] = s.segments;
+  j["identifiable"] = s.solution.identifiable;
+  j["r2"] = number(s.solution.r2);
+  j["condition_number"] = number(s.solution.condition_number);
+  j["residual_std"] = number(s.solution.residual_std);
+  j["rows"] = s.solution.rows;
+  j["samples"] = s.solution.samples;
+  if (!s.solution.identifiable) {
+    j["reason"] = s.solution.reason;
+    j["unidentifiable_directions"] = s.solution.unidentifiable;
+    return j;
+  }
+  j["covariance_method"] = s.solution.covariance_method;
+  json unknowns = json::object();
+  for (std::size_t i = 0; i < s.solution.unknowns.size(); ++i)
+    unknowns[s.solution.unknowns[i]] = {{"value", s.solution.x(static_cast<Eigen::Index>(i))},
+                                        {"std", number(s.solution.std_of(i))}};
+  j["unknowns"] = unknowns;
+  json derived = json::array();
+  for (const auto& d : s.derived)
+    derived.push_back({{"name", d.name},
+                       {"contact", d.contact},
+                       {"segment", s.segments.at(d.segment)},
+                       {"value", d.value},
+                       {"std", number(d.std)}});
+  j["derived"] = derived;
+  (void)r;
+  return j;
+}
+
+}  // namespace
+
+std::string result_json(const EstimationResult& r, const std::vector<Trajectory>& inputs,
+                        const RunInfo& info) {
+  json j;
+  json params = json::object();
+  for (const auto& [name, p] : r.parameters)
+    params[name] = {{"value", p.value}, {"std", number(p.std)}, {"source", p.source}};
+  j["parameters"] = params;
+
+  json segs = json::array();
+  for (const auto& s : r.segments)
+    segs.push_back({{"input", s.input},
+                    {"state", s.state},
+                    {"t_begin", s.t_begin},
+                    {"t_end", s.t_end},
+                    {"first_sample", s.first},
+                    {"last_sample", s.last}});
+  j["segments"] = segs;
+
+  json rim = json::array(), rim_detail = json::array();
+  for (const auto& p : r.points) {
+    rim.push_back({p.point.x(), p.point.y()});
+    rim_detail.push_back(
+        {{"point", {p.point.x(), p.point.y()}},
+         {"std", {number(std::sqrt(p.covariance(0, 0))), number(std::sqrt(p.covariance(1, 1)))}},
+         {"state", p.state},
+         {"contact", p.contact},
+         {"segment", p.segment},
+         {"input", r.segments.at(p.segment).input}});
+  }
+  j["rim_points"] = rim;
+  j["rim_point_sources"] = rim_detail;
+  if (r.circle) {
+    const auto& c = *r.circle;
+    j["circle_fit"] = {
+        {"center", {c.center.x(), c.center.y()}},
+        {"radius", c.radius},
+        {"rms", c.rms},
+        {"method", c.method},
+        {"points", c.points},
+        {"center_std",
+         {number(std::sqrt(c.covariance(0, 0))), number(std::sqrt(c.covariance(1, 1)))}},
+        {"radius_std", number(std::sqrt(c.covariance(2, 2)))}};
+  } else {
+    j["circle_fit"] = nullptr;
+  }
+
+  json states = json::array();
+  for (const auto& s : r.states) states.push_back(solution_json(s, r));
+  j["states"] = states;
+
+  json windows = json::array();
+  for (const auto& w : r.windows) {
+    json wj{{"state", w.state},   {"segment", w.segment},
+            {"t", w.t_center},    {"identifiable", w.identifiable},
+            {"r2", number(w.r2)}, {"condition_number", number(w.condition_number)}};
+    if (w.identifiable) {
+      json est = json::object();
+      for (std::size_t i = 0; i < w.unknowns.size(); ++i)
+        est[w.unknowns[i]] = {number(w.value(static_cast<Eigen::Index>(i))),
+                              number(w.std(static_cast<Eigen::Index>(i)))};
+      wj["estimates"] = est;  // name: [value, std]
+    }
+    windows.push_back(wj);
+  }
+  j["windows"] = windows;
+  j["notes"] = r.notes;
+  json in = json::array();
+  for (std::size_t k = 0; k < inputs.size(); ++k)
+    in.push_back({{"file", info.inputs.at(k)}, {"samples", inputs[k].size()}});
+  j["run"] = {{"task", info.task_file}, {"inputs", in}, {"segmentation", info.segmentation_source}};
+  return j.dump(2) + "\n";
+}
+
+void write_segmentation_csv(std::ostream& out, const EstimationResult& r,
+                            const std::vector<Trajectory>& inputs) {
+  const bool several = inputs.size() > 1;
+  out << (several ? "input,t,state\n" : "t,state\n");
+  out << std::setprecision(17);
+  for (const auto& s : r.segments)
+    for (std::size_t i = s.first; i <= s.last; ++i) {
+      if (several) out << s.input << ',';
+      out << inputs[s.input].samples[i].t << ',' << s.state << '\n';
+    }
+}
+
+void print_summary(std::ostream& out, const EstimationResult& r,
+                   const std::vector<std::string>& order,
+                   const std::optional<std::map<std::string, double>>& truth) {
+  out << "parameters (metres):\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-16s %14s %12s  %-18s%s\n", "name", "value", "std", "source",
+                truth ? "          truth    error/std" : "");
+  out << line;
+  for (const auto& name : order) {
+    auto it = r.parameters.find(name);
+    if (it == r.parameters.end()) {
+      std::snprintf(line, sizeof line, "  %-16s %14s\n", name.c_str(), "not identified");
+      out << line;
+      continue;
+    }
+    const auto& p = it->second;
+    std::snprintf(line, sizeof line, "  %-16s %14.7f %12.7f  %-18s", name.c_str(), p.value, p.std,
+                  p.source.c_str());
+    out << line;
+    if (truth && truth->count(name)) {
+      const double t = truth->at(name);
+      std::snprintf(line, sizeof line, " %14.7f %+10.2f", t, (p.value - t) / p.std);
+      out << line;
+    }
+    out << '\n';
+  }
+  out << "segments:\n";
+  for (const auto& s : r.segments) {
+    std::snprintf(line, sizeof line, "  input %zu  %-6s %9.3f .. %9.3f s  (%zu samples)\n", s.input,
+                  s.state.c_str(), s.t_begin, s.t_end, s.size());
+    out << line;
+  }
+  if (!r.points.empty()) {
+    out << "rim points:\n";
+    for (const auto& p : r.points) {
+      std::snprintf(line, sizeof line, "  %-5s %-4s segment %-3zu (%.6f, %.6f) +- (%.6f, %.6f)\n",
+                    p.state.c_str(), p.contact.c_str(), p.segment, p.point.x(), p.point.y(),
+                    std::sqrt(p.covariance(0, 0)), std::sqrt(p.covariance(1, 1)));
+      out << line;
+    }
+  }
+  for (const auto& n : r.notes) out << "note: " << n << '\n';
+}
+
+std::map<std::string, double> read_truth(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open the truth file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(path, 0, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.contains("parameters") || !j["parameters"].is_object())
+    throw InputError(path, 0, "no \"parameters\" object");
+  std::map<std::string, double> out;
+  for (const auto& [k, v] : j["parameters"].items())
+    if (v.is_number()) out[k] = v.get<double>();
+  return out;
+}
+
+}  // namespace contactid::app

@@ -1,0 +1,90 @@
+// Every setting of the peg-in-hole simulator, in SI units (metres, seconds,
+// radians, radians per second). The defaults are the reference insertion of
+// DESIGN.md section 3 (the one its Cramér-Rao figures were measured on).
+#pragma once
+
+#include <cstdint>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace contactid::sim {
+
+inline constexpr double kDeg = std::numbers::pi / 180.0;
+/// The highest sampling rate accepted, in Hz.
+inline constexpr double kMaxRate = 10000.0;
+
+struct SimConfig {
+  // Geometry (DESIGN.md section 1 names).
+  double peg_radius = 0.005;     ///< r
+  double peg_length = 0.1;       ///< L, tool origin to tip face along the peg axis
+  double surface_height = 0.05;  ///< h
+  double hole_center_x = 0.30;   ///< cx
+  double hole_center_y = 0.05;   ///< cy
+  double hole_radius = 0.0055;   ///< R_h, must exceed r
+
+  // Sampling and sensor noise.
+  double rate = 50.0;              ///< Hz, in (0, kMaxRate]
+  double position_noise = 0.0;     ///< std per axis, m
+  double orientation_noise = 0.0;  ///< std per axis of the rotation vector, rad
+  std::uint64_t seed = 1;
+  int insertions = 1;
+
+  // Approach headings: insertion k comes from psi_k = heading + k * heading_step.
+  double heading = 0.0;
+  double heading_step = 120.0 * kDeg;
+
+  // c1: tip rim sliding on the surface towards the hole.
+  double c1_duration = 3.0;
+  double tilt = 15.0 * kDeg;                  ///< theta1, mean tilt from vertical
+  double rocking_amplitude = 6.0 * kDeg;      ///< A1
+  int rocking_cycles = 2;                     ///< n1, whole cycles so c1 ends at theta1
+  double c1_heading_amplitude = 10.0 * kDeg;  ///< B1
+  int c1_heading_cycles = 1;                  ///< m1
+  double approach_distance = 0.02;            ///< D, slide length ending at the near rim
+  double lateral_wiggle = 0.003;              ///< W1, sideways excursion of the slide
+
+  // c2: pivoting on the near hole rim.
+  double c2_duration = 2.0;
+  double c2_heading_amplitude = 5.0 * kDeg;  ///< B2 (limited, see effective_ below)
+  int c2_heading_cycles = 1;                 ///< m2
+
+  // c23: uprighting with the leading tip point on the far wall.
+  double c23_duration = 3.0;
+  double c23_start_tilt = 12.0 * kDeg;  ///< theta23 (limited, see effective_ below)
+  double end_tilt = 2.0 * kDeg;         ///< theta_end
+
+  // Free motion between contacts.
+  double free_start_duration = 1.0;    ///< 0 skips the phase
+  double free_between_duration = 1.5;  ///< 0 skips the phase
+  double free_end_duration = 1.0;      ///< 0 skips the phase
+  double free_lift = 0.03;             ///< mid-course rise above the higher end, m
+  double free_wobble = 3.0 * kDeg;     ///< extra rotation about a second axis, peak
+  double retreat_height = 0.04;        ///< start/end pose above the first/last contact, m
+  double retreat_tilt = 4.0 * kDeg;    ///< and rotated this much off it
+
+  // Spin about the peg axis.
+  double spin_rate = 0.0;   ///< rad/s during c2 and c23
+  bool spin_in_c1 = false;  ///< spin during c1 too
+};
+
+/// The c23 start tilt actually used: min(c23_start_tilt, 0.9 acos(r / R_h)).
+/// Above acos(r / R_h) the leading tip point would be above the surface while
+/// touching the far wall (the exact form of the small-angle bound
+/// sqrt(2 (R_h - r) / R_h)).
+double effective_c23_start_tilt(const SimConfig& config);
+
+/// The c2 heading amplitude actually used: min(B2, 0.9 acos(r / R_h)). Beyond
+/// acos(r / R_h) the leading tip point would have to cross the far wall while the
+/// underside stays on the near rim (w would turn positive).
+double effective_c2_heading_amplitude(const SimConfig& config);
+
+/// All violated rules, one message each ("rate: 0 must be in (0, 10000] Hz"),
+/// empty when the config is usable. Checks every setting in one pass.
+std::vector<std::string> config_errors(const SimConfig& config);
+
+/// \throw contactid::ConfigError(source, 0, all messages joined by "; ") when
+///        config_errors() is not empty.
+void validate(const SimConfig& config, const std::string& source = "simulator config");
+
+}  // namespace contactid::sim

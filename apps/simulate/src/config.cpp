@@ -1,0 +1,150 @@
+#include "contactid/sim/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "contactid/errors.hpp"
+#include "contactid/sim/peg_kinematics.hpp"
+
+namespace contactid::sim {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+class Checker {
+ public:
+  void finite(const char* name, double v) {
+    if (!std::isfinite(v)) add(name, fmt(v) + " must be a finite number");
+  }
+  void positive(const char* name, double v) {
+    if (!(v > 0.0)) add(name, fmt(v) + " must be > 0");
+  }
+  void non_negative(const char* name, double v) {
+    if (!(v >= 0.0)) add(name, fmt(v) + " must be >= 0");
+  }
+  void non_negative(const char* name, int v) {
+    if (v < 0) add(name, std::to_string(v) + " must be >= 0");
+  }
+  // A phase must hold at least one sample, else its label never appears.
+  void phase(const char* name, double duration, double rate, bool may_be_zero) {
+    if (may_be_zero && duration == 0.0) return;
+    if (!(duration > 0.0)) {
+      add(name, fmt(duration) + (may_be_zero ? " must be 0 or > 0 s" : " must be > 0 s"));
+    } else if (rate > 0.0 && duration * rate < 1.0 - 1e-9) {
+      add(name, fmt(duration) + " s holds no sample at " + fmt(rate) + " Hz (need >= 1/rate)");
+    }
+  }
+  void add(const char* name, const std::string& rule) {
+    errors.push_back(std::string(name) + ": " + rule);
+  }
+
+  std::vector<std::string> errors;
+};
+
+}  // namespace
+
+double effective_c23_start_tilt(const SimConfig& c) {
+  return std::min(c.c23_start_tilt, 0.9 * max_c23_tilt(c.peg_radius, c.hole_radius));
+}
+
+double effective_c2_heading_amplitude(const SimConfig& c) {
+  return std::min(std::abs(c.c2_heading_amplitude),
+                  0.9 * max_c23_tilt(c.peg_radius, c.hole_radius));
+}
+
+std::vector<std::string> config_errors(const SimConfig& c) {
+  Checker k;
+  const std::pair<const char*, double> all[] = {
+      {"peg_radius", c.peg_radius},
+      {"peg_length", c.peg_length},
+      {"surface_height", c.surface_height},
+      {"hole_center_x", c.hole_center_x},
+      {"hole_center_y", c.hole_center_y},
+      {"hole_radius", c.hole_radius},
+      {"rate", c.rate},
+      {"position_noise", c.position_noise},
+      {"orientation_noise", c.orientation_noise},
+      {"heading", c.heading},
+      {"heading_step", c.heading_step},
+      {"c1_duration", c.c1_duration},
+      {"tilt", c.tilt},
+      {"rocking_amplitude", c.rocking_amplitude},
+      {"c1_heading_amplitude", c.c1_heading_amplitude},
+      {"approach_distance", c.approach_distance},
+      {"lateral_wiggle", c.lateral_wiggle},
+      {"c2_duration", c.c2_duration},
+      {"c2_heading_amplitude", c.c2_heading_amplitude},
+      {"c23_duration", c.c23_duration},
+      {"c23_start_tilt", c.c23_start_tilt},
+      {"end_tilt", c.end_tilt},
+      {"free_start_duration", c.free_start_duration},
+      {"free_between_duration", c.free_between_duration},
+      {"free_end_duration", c.free_end_duration},
+      {"free_lift", c.free_lift},
+      {"free_wobble", c.free_wobble},
+      {"retreat_height", c.retreat_height},
+      {"retreat_tilt", c.retreat_tilt},
+      {"spin_rate", c.spin_rate},
+  };
+  for (const auto& [name, v] : all) k.finite(name, v);
+  if (!k.errors.empty()) return k.errors;  // the rules below assume finite values
+
+  k.positive("peg_radius", c.peg_radius);
+  k.positive("peg_length", c.peg_length);
+  if (!(c.hole_radius > c.peg_radius)) {
+    k.add("hole_radius", fmt(c.hole_radius) + " must exceed peg_radius " + fmt(c.peg_radius));
+  }
+  if (!(c.rate > 0.0 && c.rate <= kMaxRate)) {
+    k.add("rate", fmt(c.rate) + " must be in (0, " + fmt(kMaxRate) + "] Hz");
+  }
+  k.non_negative("position_noise", c.position_noise);
+  k.non_negative("orientation_noise", c.orientation_noise);
+  if (c.insertions < 1) k.add("insertions", std::to_string(c.insertions) + " must be >= 1");
+
+  k.phase("c1_duration", c.c1_duration, c.rate, false);
+  k.phase("c2_duration", c.c2_duration, c.rate, false);
+  k.phase("c23_duration", c.c23_duration, c.rate, false);
+  k.phase("free_start_duration", c.free_start_duration, c.rate, true);
+  k.phase("free_between_duration", c.free_between_duration, c.rate, true);
+  k.phase("free_end_duration", c.free_end_duration, c.rate, true);
+
+  // The lowest rim point is defined only for a tilted peg, and a peg tilted
+  // past horizontal would touch the surface with its body, not its rim.
+  const double half_pi = std::numbers::pi / 2;
+  const double lo = c.tilt - std::abs(c.rocking_amplitude);
+  const double hi = c.tilt + std::abs(c.rocking_amplitude);
+  if (!(lo > 0.0 && hi < half_pi)) {
+    k.add("tilt", "tilt +- rocking_amplitude = [" + fmt(lo / kDeg) + ", " + fmt(hi / kDeg) +
+                      "] deg must lie inside (0, 90) deg");
+  }
+  k.non_negative("rocking_cycles", c.rocking_cycles);
+  k.non_negative("c1_heading_cycles", c.c1_heading_cycles);
+  k.non_negative("c2_heading_cycles", c.c2_heading_cycles);
+  k.non_negative("approach_distance", c.approach_distance);
+  k.positive("c23_start_tilt", c.c23_start_tilt);
+  k.positive("end_tilt", c.end_tilt);
+  if (c.hole_radius > c.peg_radius && c.peg_radius > 0.0 && c.c23_start_tilt > 0.0 &&
+      !(c.end_tilt < effective_c23_start_tilt(c))) {
+    k.add("end_tilt", fmt(c.end_tilt / kDeg) + " deg must be below the c23 start tilt " +
+                          fmt(effective_c23_start_tilt(c) / kDeg) +
+                          " deg (min of c23_start_tilt and 0.9 acos(r / R_h))");
+  }
+  k.non_negative("free_lift", c.free_lift);
+  return k.errors;
+}
+
+void validate(const SimConfig& config, const std::string& source) {
+  const auto errors = config_errors(config);
+  if (errors.empty()) return;
+  std::string joined;
+  for (const auto& e : errors) joined += (joined.empty() ? "" : "; ") + e;
+  throw ConfigError(source, 0, joined);
+}
+
+}  // namespace contactid::sim

@@ -1,0 +1,72 @@
+// The three contact phases' poses. Each builds R from its angles and then solves
+// the phase's contact condition for p, so the condition holds to rounding.
+#include <cmath>
+#include <numbers>
+
+#include "contactid/sim/peg_kinematics.hpp"
+#include "contactid/sim/profiles.hpp"
+#include "contactid/sim/timeline.hpp"
+
+namespace contactid::sim {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Pose with the underside generator through H2 at axial position w.
+Pose on_near_rim(const SimConfig& c, const InsertionGeometry& ins, const Eigen::Matrix3d& R,
+                 double w) {
+  const Eigen::Vector3d q_m = c.peg_radius * lowest_rim_direction(R) + w * Eigen::Vector3d::UnitZ();
+  return Pose{R, tool_position(R, c.peg_length, q_m, ins.near_rim)};
+}
+
+}  // namespace
+
+InsertionGeometry insertion_geometry(const SimConfig& c, int k) {
+  InsertionGeometry g;
+  g.index = k;
+  g.heading = c.heading + k * c.heading_step;
+  g.approach = Eigen::Vector3d(std::cos(g.heading), std::sin(g.heading), 0.0);
+  const Eigen::Vector3d centre(c.hole_center_x, c.hole_center_y, c.surface_height);
+  g.near_rim = centre - c.hole_radius * g.approach;
+  g.far_wall = centre.head<2>() + c.hole_radius * g.approach.head<2>();
+  return g;
+}
+
+Pose c1_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, double phi) {
+  const double x = tau / c.c1_duration;
+  const double theta = c.tilt + c.rocking_amplitude * std::sin(kTwoPi * c.rocking_cycles * x);
+  const double psi =
+      ins.heading + c.c1_heading_amplitude * std::sin(kTwoPi * c.c1_heading_cycles * x);
+  const Eigen::Matrix3d R = peg_orientation(psi, theta, phi);
+  const Eigen::Vector3d across(-ins.approach.y(), ins.approach.x(), 0.0);
+  Eigen::Vector3d contact = ins.near_rim -
+                            c.approach_distance * (1.0 - min_jerk(x)) * ins.approach +
+                            c.lateral_wiggle * std::sin(std::numbers::pi * x) * across;
+  contact.z() = c.surface_height;
+  return Pose{R, tool_position(R, c.peg_length, c.peg_radius * lowest_rim_direction(R), contact)};
+}
+
+Pose c2_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, double phi) {
+  const double x = tau / c.c2_duration;
+  const double s = min_jerk(x);
+  const double theta = c.tilt + s * (effective_c23_start_tilt(c) - c.tilt);
+  const double delta =
+      effective_c2_heading_amplitude(c) * std::sin(kTwoPi * c.c2_heading_cycles * x);
+  // Leading point's horizontal offset from H2 along the heading is 2 r cos(theta)
+  // - w sin(theta); this w blends it from its free value (w = 0) to 2 R_h cos(delta),
+  // the far wall seen along the current heading, reaching c23's w(theta23) at s = 1.
+  const double w = s *
+                   (2.0 * c.peg_radius * std::cos(theta) - 2.0 * c.hole_radius * std::cos(delta)) /
+                   std::sin(theta);
+  return on_near_rim(c, ins, peg_orientation(ins.heading + delta, theta, phi), w);
+}
+
+Pose c23_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, double phi) {
+  const double x = tau / c.c23_duration;
+  const double theta23 = effective_c23_start_tilt(c);
+  const double theta = theta23 + min_jerk(x) * (c.end_tilt - theta23);
+  const double w = c23_axial_offset(c.peg_radius, c.hole_radius, theta);
+  return on_near_rim(c, ins, peg_orientation(ins.heading, theta, phi), w);
+}
+
+}  // namespace contactid::sim

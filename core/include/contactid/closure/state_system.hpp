@@ -1,0 +1,54 @@
+// The linear system of one contact state over one or more segments (windows
+// or whole labelled intervals, possibly from several trials): the state's
+// contacts share their global parameters by name across everything; each
+// segment has its own copy of the contacts' window constants.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "contactid/closure/bound_contact.hpp"
+#include "contactid/pose.hpp"
+#include "contactid/solve/linear_system.hpp"
+
+namespace contactid {
+
+/// The contacts active together in one state (c23 = {c2, c3}).
+struct StateModel {
+  std::string name;
+  std::vector<BoundContact> contacts;
+
+  /// Global parameters of all contacts, in first-use order, without repeats.
+  std::vector<std::string> global_parameters() const;
+  /// Local unknowns of one segment: the contacts' local_names() concatenated.
+  std::vector<std::string> local_unknowns() const;
+};
+
+/// A run of consecutive samples; sample_ids are global ids used to cluster rows.
+struct SegmentPoses {
+  std::span<const PoseMatrix> poses;
+  std::size_t first_sample_id = 0;
+};
+
+/// Column layout: the globals first, then for each segment its locals. Local
+/// names carry the segment index: "c2.x[1]".
+struct StateLayout {
+  std::vector<std::string> globals;
+  std::vector<std::string> locals;  ///< per segment, without the index suffix
+  std::size_t segments = 0;
+
+  std::size_t unknown_count() const { return globals.size() + segments * locals.size(); }
+  std::size_t local_column(std::size_t segment, std::size_t local) const {
+    return globals.size() + segment * locals.size() + local;
+  }
+  std::vector<std::string> names() const;
+};
+
+StateLayout state_layout(const StateModel& state, std::size_t segments);
+
+/// Builds b = A x for the state over the segments. Samples where a contact is
+/// undefined contribute no rows for that contact.
+LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments);
+
+}  // namespace contactid

@@ -1,0 +1,37 @@
+// Conveniences for plugin authors on top of plugin_api.hpp: Eigen views of the
+// plain buffers. Header-only, so a plugin depends on nothing but the ABI.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "contactid/plugin_api.hpp"
+
+namespace contactid::sdk {
+
+using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+inline Eigen::Map<const RowMajor3> rotation(const PoseView& pose) {
+  return Eigen::Map<const RowMajor3>(pose.rotation);
+}
+inline Eigen::Map<const Eigen::Vector3d> position(const PoseView& pose) {
+  return Eigen::Map<const Eigen::Vector3d>(pose.position);
+}
+
+/// Writable views of a ContactPointAffine for a model with P parameters and
+/// K coordinates.
+struct AffineViews {
+  Eigen::Map<Eigen::Vector3d> object_offset;
+  Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>> object_parameters;
+  Eigen::Map<Eigen::Vector3d> env_offset;
+  Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>> env_parameters;
+  Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>> coordinate_columns;
+
+  AffineViews(const ContactPointAffine& out, Eigen::Index parameters, Eigen::Index coordinates)
+      : object_offset(out.object_offset),
+        object_parameters(out.object_parameters, 3, parameters),
+        env_offset(out.env_offset),
+        env_parameters(out.env_parameters, 3, parameters),
+        coordinate_columns(out.coordinate_columns, 3, coordinates) {}
+};
+
+}  // namespace contactid::sdk

@@ -1,0 +1,156 @@
+// The task network: which plugins a task needs, the global properties
+// (parameters) the contact models estimate, the contacts (a contact model plus
+// the motion constraint it is estimated under), the contact states and their
+// allowed transitions, and the segmentation and estimation settings.
+//
+// Contract of the loader:
+// * It validates the whole file in one pass (as Ceres' Solver::Options::IsValid
+//   names the violated rule) and throws one ConfigError listing every problem,
+//   one per line, as "file:line: key path: reason", sorted by line. The error's
+//   file() and line() are those of the first problem. With a single problem,
+//   what() is exactly that line; with several, the first line of what() says
+//   how many and the problems follow.
+// * A TaskConfig it returns is internally consistent: every name a state,
+//   transition, incompatible pair or circle fit uses is defined; every state is
+//   reachable from initial_state; every plugin a contact uses is in `plugins`.
+//   Problems that do not make the network wrong (a contact no state uses, a
+//   plugin no contact uses) are kept in TaskConfig::warnings, same format.
+// * It loads no plugin. check_task_plugins() checks the config against the
+//   plugins' descriptors, handed in through a callback, once they are loaded.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "contactid/plugin_api.hpp"
+
+namespace contactid {
+
+/// Least squares, or the mixed LS-TLS (exact columns stay exact).
+/// ls: least squares; tls: mixed LS-TLS; iv: instrumental variables (see solve.hpp).
+enum class FitMethod { ls, tls, iv };
+
+/// Where a moving window sits relative to the sample it labels.
+enum class WindowAlignment { centered, trailing, leading };
+
+std::string_view to_string(FitMethod method);
+std::string_view to_string(WindowAlignment alignment);
+
+/// One global property, e.g. peg_radius. Bounds are plausibility limits.
+struct ParameterSpec {
+  std::string name;
+  std::optional<double> min;
+  std::optional<double> max;
+  std::size_t line = 0;  ///< 1-based line of the name; 0 when not from a file
+};
+
+/// A contact = a contact-model plugin estimated under a motion-constraint plugin.
+struct ContactSpec {
+  std::string name;
+  std::string model;   ///< plugin of kind contact_model
+  std::string motion;  ///< plugin of kind motion_constraint
+  std::size_t line = 0;
+};
+
+/// A contact state = the set of contacts active at once (empty: free).
+struct StateSpec {
+  std::string name;
+  std::vector<std::string> contacts;
+  std::size_t line = 0;
+};
+
+/// Two contacts that cannot be active together.
+struct IncompatiblePair {
+  std::string first;
+  std::string second;
+  std::size_t line = 0;
+};
+
+/// Defaults are the paper's (Debus, Dupont & Howe, section 4.5).
+struct SegmentationSettings {
+  std::size_t window = 30;  ///< samples per moving window, > 1
+  WindowAlignment alignment = WindowAlignment::centered;
+  double r2_threshold = 0.99;      ///< accept a model when R^2 >= this; in (0, 1]
+  double condition_limit = 1.0e4;  ///< ... and its column-scaled condition number <= this
+  FitMethod estimator = FitMethod::tls;
+  std::size_t min_segment_samples = 10;  ///< shorter segments are not kept, >= 1
+};
+
+/// A circle fit through the environment points of the contacts whose model
+/// labels them `point_label`; its results are the three named parameters.
+struct CircleFitSpec {
+  std::string point_label;
+  std::string center_x;
+  std::string center_y;
+  std::string radius;
+  std::size_t line = 0;
+};
+
+struct EstimationSettings {
+  FitMethod estimator = FitMethod::iv;  ///< for the whole-interval estimates
+  double rank_tolerance = 1.0e-9;       ///< relative, on the unscaled singular values; in (0, 1)
+  double max_std = 1.0;  ///< metres; a direction with a larger std is not identifiable, > 0
+  std::optional<CircleFitSpec> circle_fit;
+};
+
+struct TaskConfig {
+  std::string source;  ///< file name used in messages
+  std::string task;
+  std::string description;
+  std::vector<std::string> plugins;  ///< in file order, no duplicates
+  std::vector<ParameterSpec> parameters;
+  std::vector<ContactSpec> contacts;
+  std::vector<StateSpec> states;
+  std::string initial_state;
+  std::string default_state;                                    ///< when omitted: initial_state
+  std::map<std::string, std::vector<std::string>> transitions;  ///< allowed successors
+  std::vector<IncompatiblePair> incompatible;
+  SegmentationSettings segmentation;
+  EstimationSettings estimation;
+
+  /// 1-based line of every key and list item read, by key path: "task",
+  /// "plugins[2]", "contacts.c1.model", "states.c23[1]", "transitions.c2",
+  /// "segmentation.window", ...
+  std::map<std::string, std::size_t, std::less<>> lines;
+
+  /// Non-fatal findings, formatted like the errors.
+  std::vector<std::string> warnings;
+
+  /// 0 when the path was not read from a file.
+  std::size_t line_of(std::string_view key_path) const;
+  const ParameterSpec* find_parameter(std::string_view name) const;
+  const ContactSpec* find_contact(std::string_view name) const;
+  const StateSpec* find_state(std::string_view name) const;
+};
+
+/// Reads and validates a task file. Throws ConfigError (see above), also when
+/// the file cannot be read (line 0).
+TaskConfig load_task_config(const std::filesystem::path& path);
+
+/// The same for text in memory; `source` names it in messages.
+TaskConfig parse_task_config(std::string_view yaml, const std::string& source);
+
+/// What check_task_plugins needs to know about one loaded plugin.
+struct PluginFacts {
+  PluginKind kind;
+  std::vector<std::string> parameters;  ///< the descriptor's parameter names
+  std::vector<std::string> derived;     ///< the descriptor's derived quantity names
+};
+
+/// Checks the config against the plugins, reporting every problem at once as
+/// parse_task_config does: a name in `plugins` or a contact's model or motion
+/// that `lookup` does not know (nullopt; the message lists `known_names`), a
+/// model that is not a contact model or a motion that is not a motion
+/// constraint, and parameters or derived quantities of a contact's model that
+/// are not declared under `parameters:`.
+void check_task_plugins(const TaskConfig& config,
+                        const std::function<std::optional<PluginFacts>(const std::string&)>& lookup,
+                        const std::vector<std::string>& known_names);
+
+}  // namespace contactid

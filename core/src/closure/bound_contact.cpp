@@ -1,0 +1,121 @@
+#include "contactid/closure/bound_contact.hpp"
+
+#include <cmath>
+#include <span>
+
+#include "contactid/errors.hpp"
+
+namespace contactid {
+
+std::vector<std::string> BoundContact::local_names() const {
+  std::vector<std::string> names;
+  const auto& d = descriptor();
+  for (int j : constant_coordinates) names.push_back(name + "." + d.coordinates[j].name);
+  return names;
+}
+
+int BoundContact::constant_index(const std::string& coordinate) const {
+  const auto& d = descriptor();
+  for (std::size_t i = 0; i < constant_coordinates.size(); ++i)
+    if (coordinate == d.coordinates[constant_coordinates[i]].name) return static_cast<int>(i);
+  return -1;
+}
+
+BoundContact bind_contact(std::string name, std::shared_ptr<const ContactModel> model,
+                          std::shared_ptr<const MotionConstraint> motion) {
+  BoundContact c;
+  c.name = std::move(name);
+  const auto& d = model->descriptor();
+  for (std::uint32_t i = 0; i < d.parameter_count; ++i) c.parameters.emplace_back(d.parameters[i]);
+  std::vector<std::uint8_t> constant(d.coordinate_count, 0);
+  try {
+    motion->classify(std::span<const CoordinateInfo>(d.coordinates, d.coordinate_count), constant);
+  } catch (const std::exception& e) {
+    throw PluginError("motion constraint '" + std::string(motion->descriptor().name) +
+                      "' failed to classify the coordinates of '" + d.name + "': " + e.what());
+  }
+  for (std::uint32_t j = 0; j < d.coordinate_count; ++j)
+    (constant[j] ? c.constant_coordinates : c.free_coordinates).push_back(static_cast<int>(j));
+  c.model = std::move(model);
+  c.motion = std::move(motion);
+  if (c.rows_per_sample() <= 0)
+    throw PluginError("contact '" + c.name + "': model '" + d.name + "' with motion '" +
+                      c.motion->descriptor().name + "' leaves " +
+                      std::to_string(c.free_coordinates.size()) +
+                      " free directions and so gives no constraint rows");
+  return c;
+}
+
+namespace {
+
+// Orthonormal basis of the complement of span(F), continuous in F (see header).
+int null_space_basis(const Eigen::Matrix<double, 3, Eigen::Dynamic>& F, Eigen::Matrix3d& N) {
+  const auto k = F.cols();
+  if (k == 0) {
+    N.setIdentity();
+    return 3;
+  }
+  if (k == 1) {
+    const Eigen::Vector3d f = F.col(0).normalized();
+    Eigen::Vector3d ref =
+        std::abs(f.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d n1 = (ref - ref.dot(f) * f).normalized();
+    N.col(0) = n1;
+    N.col(1) = f.cross(n1);
+    return 2;
+  }
+  const Eigen::Vector3d n = F.col(0).cross(F.col(1));
+  const double norm = n.norm();
+  if (!(norm > 1e-12 * F.col(0).norm() * F.col(1).norm())) return -1;
+  N.col(0) = n / norm;
+  return 1;
+}
+
+}  // namespace
+
+void contact_rows(const BoundContact& contact, const PoseMatrix& pose, ContactRows& rows) {
+  const auto& d = contact.descriptor();
+  const int P = static_cast<int>(d.parameter_count);
+  const int K = static_cast<int>(d.coordinate_count);
+  // One zeroed scratch block per call; sizes are a handful of doubles.
+  double scratch[6 + 6 * 16 + 3 * 16] = {};
+  if (P > 16 || K > 16)
+    throw PluginError(std::string("plugin '") + d.name +
+                      "' declares too many parameters or coordinates (max 16)");
+  ContactPointAffine out{scratch, scratch + 3, scratch + 3 + 3 * P, scratch + 6 + 3 * P,
+                         scratch + 6 + 6 * P};
+  rows.count = 0;
+  if (!contact.model->describe(pose.view(), out)) return;
+
+  const Eigen::Matrix3d R = pose.R();
+  const Eigen::Vector3d p = pose.p();
+  Eigen::Map<const Eigen::Vector3d> c_g(out.object_offset), c_w(out.env_offset);
+  Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> B_g(out.object_parameters, 3, P),
+      B_w(out.env_parameters, 3, P), G(out.coordinate_columns, 3, K);
+
+  auto in_world = [&](int j) -> Eigen::Vector3d {
+    return d.coordinates[j].side == Side::object ? Eigen::Vector3d(R * G.col(j))
+                                                 : Eigen::Vector3d(-G.col(j));
+  };
+  Eigen::Matrix<double, 3, Eigen::Dynamic> F(3, contact.free_coordinates.size());
+  for (std::size_t i = 0; i < contact.free_coordinates.size(); ++i)
+    F.col(i) = in_world(contact.free_coordinates[i]);
+  Eigen::Matrix3d N;
+  const int m = null_space_basis(F, N);
+  if (m <= 0) return;  // degenerate free directions at this pose: no information
+
+  const int kc = static_cast<int>(contact.constant_coordinates.size());
+  Eigen::Matrix<double, 3, Eigen::Dynamic> full(3, P + kc);
+  full.leftCols(P) = R * B_g - B_w;
+  for (int i = 0; i < kc; ++i) full.col(P + i) = in_world(contact.constant_coordinates[i]);
+  const Eigen::Vector3d rhs = c_w - R * c_g - p;
+
+  rows.a.resize(3, P + kc);
+  rows.a.setZero();
+  rows.a.topRows(m) = N.leftCols(m).transpose() * full;
+  rows.b.setZero();
+  rows.b.head(m) = N.leftCols(m).transpose() * rhs;
+  rows.count = m;
+}
+
+}  // namespace contactid

@@ -1,0 +1,411 @@
+#include "contactid/estimate/labelled_estimation.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "contactid/errors.hpp"
+#include "contactid/fit/circle_fit.hpp"
+
+namespace contactid {
+namespace {
+
+// Above this the rim points cover too few directions for a circle (a quarter
+// arc is ~19, two opposite clusters are singular).
+constexpr double kMaxCircleCondition = 1e3;
+
+struct Context {
+  const std::vector<std::vector<PoseMatrix>>& poses;
+  std::vector<std::size_t> sample_offset;  // global sample id of each input's first sample
+};
+
+SegmentPoses segment_poses(const Context& ctx, const Segment& seg, std::size_t first,
+                           std::size_t count) {
+  const auto& p = ctx.poses[seg.input];
+  return SegmentPoses{std::span<const PoseMatrix>(p.data() + first, count),
+                      ctx.sample_offset[seg.input] + first};
+}
+
+// Derived quantities of one contact in one segment, as value + gradient over
+// all unknowns of the state's system.
+struct DerivedRow {
+  std::string name;
+  double value;
+  Eigen::RowVectorXd gradient;
+};
+
+std::vector<DerivedRow> derived_rows(const StateModel& state, const StateLayout& layout,
+                                     const Solution& sol, std::size_t segment_slot,
+                                     std::size_t contact_index) {
+  const BoundContact& contact = state.contacts[contact_index];
+  const auto& d = contact.descriptor();
+  if (d.derived_count == 0) return {};
+  const std::size_t P = contact.parameters.size(), K = d.coordinate_count;
+  std::vector<double> params(P), coords(K, std::numeric_limits<double>::quiet_NaN());
+  std::vector<Eigen::Index> param_col(P), coord_col(K, -1);
+  for (std::size_t j = 0; j < P; ++j) {
+    param_col[j] = std::find(layout.globals.begin(), layout.globals.end(), contact.parameters[j]) -
+                   layout.globals.begin();
+    params[j] = sol.x(param_col[j]);
+  }
+  std::size_t local = 0;
+  for (std::size_t c = 0; c < contact_index; ++c)
+    local += state.contacts[c].constant_coordinates.size();
+  for (std::size_t i = 0; i < contact.constant_coordinates.size(); ++i) {
+    const auto k = static_cast<std::size_t>(contact.constant_coordinates[i]);
+    coord_col[k] = static_cast<Eigen::Index>(layout.local_column(segment_slot, local + i));
+    coords[k] = sol.x(coord_col[k]);
+  }
+  std::vector<double> values(d.derived_count), jac(d.derived_count * (P + K));
+  contact.model->derive(params, coords, values, jac);
+  std::vector<DerivedRow> out;
+  for (std::uint32_t q = 0; q < d.derived_count; ++q) {
+    DerivedRow row{d.derived[q], values[q], Eigen::RowVectorXd::Zero(sol.x.size())};
+    for (std::size_t j = 0; j < P; ++j) row.gradient(param_col[j]) += jac[q * (P + K) + j];
+    for (std::size_t k = 0; k < K; ++k)
+      if (coord_col[k] >= 0) row.gradient(coord_col[k]) += jac[q * (P + K) + P + k];
+    if (!std::isfinite(row.value) || !row.gradient.allFinite())
+      throw PluginError("contact model '" + std::string(d.name) + "' derived a non-finite '" +
+                        row.name + "'");
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+// Generalised-least-squares mean of correlated estimates of one quantity.
+ParameterEstimate combine(const std::vector<DerivedRow>& rows, const Eigen::MatrixXd& cov,
+                          const std::string& source) {
+  const auto k = static_cast<Eigen::Index>(rows.size());
+  Eigen::MatrixXd J(k, cov.rows());
+  Eigen::VectorXd v(k);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    J.row(i) = rows[static_cast<std::size_t>(i)].gradient;
+    v(i) = rows[static_cast<std::size_t>(i)].value;
+  }
+  const Eigen::MatrixXd C = J * cov * J.transpose();
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(C);
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(k);
+  const Eigen::VectorXd w = ldlt.solve(ones);
+  const double denom = ones.dot(w);
+  if (!(denom > 0) || !w.allFinite()) return {v.mean(), std::sqrt(C.mean()), source};
+  return {w.dot(v) / denom, std::sqrt(1.0 / denom), source};
+}
+
+void offer(EstimationResult& result, const std::string& name, const ParameterEstimate& p) {
+  if (!std::isfinite(p.value) || !std::isfinite(p.std)) return;
+  auto it = result.parameters.find(name);
+  if (it == result.parameters.end() || p.std < it->second.std) result.parameters[name] = p;
+}
+
+void estimate_windows(const Context& ctx, const StateModel& state, const Segment& seg,
+                      std::size_t seg_index, const EstimationOptions& options,
+                      std::vector<WindowEstimate>& out) {
+  const std::size_t W = options.window;
+  if (W == 0 || seg.size() < W) return;
+  for (std::size_t first = seg.first; first + W <= seg.last + 1; first += options.window_stride) {
+    const SegmentPoses sp = segment_poses(ctx, seg, first, W);
+    const LinearSystem sys = build_state_system(state, std::span<const SegmentPoses>(&sp, 1));
+    const Solution sol = solve_system(sys, options.window_solve);
+    WindowEstimate w;
+    w.state = state.name;
+    w.segment = seg_index;
+    w.t_center = 0.5 * (ctx.poses[seg.input][first].t + ctx.poses[seg.input][first + W - 1].t);
+    w.identifiable = sol.identifiable;
+    w.r2 = sol.r2;
+    w.condition_number = sol.condition_number;
+    w.unknowns = sol.unknowns;
+    if (sol.identifiable) {
+      w.value = sol.x;
+      w.std = sol.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+    }
+    out.push_back(std::move(w));
+  }
+}
+
+// Pass 1: the state's unknowns from its own segments alone.
+StateEstimate first_pass(const Context& ctx, const StateModel& state, EstimationResult& result,
+                         const EstimationOptions& options, std::vector<SegmentPoses>& parts) {
+  StateEstimate est;
+  est.state = state.name;
+  for (std::size_t i = 0; i < result.segments.size(); ++i) {
+    const Segment& seg = result.segments[i];
+    if (seg.state != state.name) continue;
+    est.segments.push_back(i);
+    parts.push_back(segment_poses(ctx, seg, seg.first, seg.size()));
+    estimate_windows(ctx, state, seg, i, options, result.windows);
+  }
+  if (parts.empty()) return est;
+  est.solution = solve_system(build_state_system(state, parts), options.solve);
+  est.first_pass = est.solution;
+  if (est.solution.identifiable) {
+    const auto globals = state.global_parameters();
+    for (std::size_t g = 0; g < globals.size(); ++g)
+      offer(result, globals[g],
+            {est.solution.x(static_cast<Eigen::Index>(g)), est.solution.std_of(g), state.name});
+  }
+  return est;
+}
+
+// Covariance of the fixed values, keeping the correlations of values that
+// come from one state.
+Eigen::MatrixXd fixed_covariance(const std::vector<std::string>& names,
+                                 const EstimationResult& result) {
+  const auto k = static_cast<Eigen::Index>(names.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(k, k);
+  for (Eigen::Index a = 0; a < k; ++a)
+    for (Eigen::Index b = 0; b < k; ++b) {
+      const auto& pa = result.parameters.at(names[a]);
+      const auto& pb = result.parameters.at(names[b]);
+      if (a == b) {
+        C(a, a) = pa.std * pa.std;
+      } else if (pa.source == pb.source) {
+        for (const auto& st : result.states)
+          if (st.state == pa.source && st.first_pass.identifiable) {
+            const int ia = st.first_pass.index_of(names[a]), ib = st.first_pass.index_of(names[b]);
+            if (ia >= 0 && ib >= 0) C(a, b) = st.first_pass.covariance(ia, ib);
+          }
+      }
+    }
+  return C;
+}
+
+// Pass 2 (paper 4.4): the parameters another state determines better are
+// fixed at that state's values; the rest is re-estimated, and the fixed
+// values' uncertainty is carried into the covariance (-G A_f C_f A_f^T G^T).
+void second_pass(const StateModel& state, StateEstimate& est,
+                 const std::vector<SegmentPoses>& parts, const EstimationResult& result,
+                 const EstimationOptions& options) {
+  const LinearSystem sys = build_state_system(state, parts);
+  std::vector<Eigen::Index> fixed, free;
+  std::vector<std::string> fixed_names;
+  const auto globals = state.global_parameters();
+  for (Eigen::Index j = 0; j < sys.cols(); ++j) {
+    const auto& name = sys.unknowns[static_cast<std::size_t>(j)];
+    const bool global = static_cast<std::size_t>(j) < globals.size();
+    auto it = result.parameters.find(name);
+    if (global && it != result.parameters.end() && it->second.source != state.name) {
+      fixed.push_back(j);
+      fixed_names.push_back(name);
+    } else {
+      free.push_back(j);
+    }
+  }
+  if (fixed.empty() || free.empty()) return;
+  const auto nf = static_cast<Eigen::Index>(free.size());
+  const auto nx = static_cast<Eigen::Index>(fixed.size());
+  Eigen::VectorXd xf(nx);
+  Eigen::MatrixXd Af(sys.rows(), nx);
+  for (Eigen::Index k = 0; k < nx; ++k) {
+    xf(k) = result.parameters.at(fixed_names[k]).value;
+    Af.col(k) = sys.A.col(fixed[k]);
+  }
+  LinearSystem reduced;
+  reduced.A.resize(sys.rows(), nf);
+  reduced.Z.resize(sys.rows(), nf);
+  for (Eigen::Index k = 0; k < nf; ++k) {
+    reduced.A.col(k) = sys.A.col(free[k]);
+    reduced.Z.col(k) = sys.Z.col(free[k]);
+    reduced.unknowns.push_back(sys.unknowns[static_cast<std::size_t>(free[k])]);
+  }
+  reduced.b = sys.b - Af * xf;
+  reduced.row_kind = sys.row_kind;
+  reduced.row_sample = sys.row_sample;
+  const Solution r = solve_system(reduced, options.solve);
+
+  Solution full = r;
+  full.unknowns = sys.unknowns;
+  if (r.identifiable) {
+    const Eigen::MatrixXd K = estimate_gain(reduced, options.solve, Af);
+    const Eigen::MatrixXd Cf = fixed_covariance(fixed_names, result);
+    const auto n = sys.cols();
+    full.x.resize(n);
+    full.covariance = Eigen::MatrixXd::Zero(n, n);
+    const Eigen::MatrixXd Cff = r.covariance + K * Cf * K.transpose();
+    const Eigen::MatrixXd Cfx = -K * Cf;
+    for (Eigen::Index a = 0; a < nf; ++a) {
+      full.x(free[a]) = r.x(a);
+      for (Eigen::Index b = 0; b < nf; ++b) full.covariance(free[a], free[b]) = Cff(a, b);
+      for (Eigen::Index b = 0; b < nx; ++b)
+        full.covariance(free[a], fixed[b]) = full.covariance(fixed[b], free[a]) = Cfx(a, b);
+    }
+    for (Eigen::Index a = 0; a < nx; ++a) {
+      full.x(fixed[a]) = xf(a);
+      for (Eigen::Index b = 0; b < nx; ++b) full.covariance(fixed[a], fixed[b]) = Cf(a, b);
+    }
+  } else {
+    for (const auto& d : r.unidentifiable) full.unidentifiable.push_back(d);
+  }
+  est.fixed = fixed_names;
+  est.solution = full;
+}
+
+// Derived quantities, environment points and the diametric circle of a
+// state's final estimate.
+void finish_state(const StateModel& state, StateEstimate& est, std::size_t segment_count,
+                  EstimationResult& result, const EstimationOptions& options,
+                  std::vector<CircleEstimate>& diametric) {
+  const Solution& sol = est.solution;
+  if (!sol.identifiable) {
+    std::string note = "state " + state.name + ": not identifiable: " + sol.reason;
+    for (const auto& d : sol.unidentifiable) note += "; direction " + d;
+    result.notes.push_back(note);
+    return;
+  }
+  const StateLayout layout = state_layout(state, segment_count);
+  // Derived quantities: per segment, then one combined estimate per name.
+  std::map<std::string, std::vector<DerivedRow>> by_name;
+  for (std::size_t s = 0; s < segment_count; ++s)
+    for (std::size_t c = 0; c < state.contacts.size(); ++c)
+      for (auto& row : derived_rows(state, layout, sol, s, c)) {
+        const double var = row.gradient * sol.covariance * row.gradient.transpose();
+        est.derived.push_back({row.name, state.contacts[c].name, s, row.value, std::sqrt(var)});
+        by_name[row.name].push_back(std::move(row));
+      }
+  for (const auto& [name, rows] : by_name)
+    offer(result, name, combine(rows, sol.covariance, state.name));
+
+  // Environment points with the requested label, and the diametric circle of
+  // a segment that holds two of them (e.g. c23: near rim and far wall).
+  std::size_t local = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> point_cols;  // (x col, y col) per contact
+  std::vector<std::size_t> point_contacts;
+  for (std::size_t c = 0; c < state.contacts.size(); ++c) {
+    const BoundContact& contact = state.contacts[c];
+    const char* label = contact.descriptor().point_label;
+    const int ix = contact.constant_index("x"), iy = contact.constant_index("y");
+    if (label && options.point_label == label && ix >= 0 && iy >= 0) {
+      point_cols.emplace_back(local + static_cast<std::size_t>(ix),
+                              local + static_cast<std::size_t>(iy));
+      point_contacts.push_back(c);
+    }
+    local += contact.constant_coordinates.size();
+  }
+  for (std::size_t s = 0; s < segment_count; ++s) {
+    std::vector<Eigen::Index> cols;
+    for (std::size_t k = 0; k < point_cols.size(); ++k) {
+      const auto cx = static_cast<Eigen::Index>(layout.local_column(s, point_cols[k].first));
+      const auto cy = static_cast<Eigen::Index>(layout.local_column(s, point_cols[k].second));
+      EnvironmentPoint pt;
+      pt.state = state.name;
+      pt.contact = state.contacts[point_contacts[k]].name;
+      pt.segment = est.segments[s];
+      pt.point = Eigen::Vector2d(sol.x(cx), sol.x(cy));
+      pt.covariance << sol.covariance(cx, cx), sol.covariance(cx, cy), sol.covariance(cy, cx),
+          sol.covariance(cy, cy);
+      result.points.push_back(pt);
+      cols.push_back(cx);
+      cols.push_back(cy);
+    }
+    if (cols.size() == 4) {
+      // Centre = midpoint, radius = half the distance: valid when the two
+      // points are diametrically opposite (the peg's tilt plane contains the
+      // hole axis, the tangency variants' own assumption).
+      const Eigen::Vector2d P(sol.x(cols[0]), sol.x(cols[1])), Q(sol.x(cols[2]), sol.x(cols[3]));
+      const Eigen::Vector2d d = Q - P;
+      const double dist = d.norm();
+      Eigen::Matrix<double, 3, 4> J = Eigen::Matrix<double, 3, 4>::Zero();
+      J(0, 0) = J(0, 2) = 0.5;
+      J(1, 1) = J(1, 3) = 0.5;
+      J.block<1, 2>(2, 0) = -0.5 * d.transpose() / dist;
+      J.block<1, 2>(2, 2) = 0.5 * d.transpose() / dist;
+      Eigen::Matrix4d C;
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) C(a, b) = sol.covariance(cols[a], cols[b]);
+      CircleEstimate circle;
+      circle.method = "diametric";
+      circle.center = 0.5 * (P + Q);
+      circle.radius = 0.5 * dist;
+      circle.covariance = J * C * J.transpose();
+      circle.points = 2;
+      diametric.push_back(circle);
+    }
+  }
+}
+
+void fit_environment_circle(EstimationResult& result, const EstimationOptions& options,
+                            const std::vector<CircleEstimate>& diametric) {
+  if (options.circle_radius.empty()) return;
+  std::vector<Eigen::Vector2d> pts;
+  for (const auto& p : result.points) pts.push_back(p.point);
+  std::optional<CircleEstimate> best;
+  if (pts.size() >= 3) {
+    try {
+      const CircleFitResult fit = fit_circle(pts);
+      // Points from one or two headings determine no circle: the fit's own
+      // condition number (rows (cos phi, sin phi, 1)) says so long before it
+      // is singular; a fit without a covariance is no estimate either.
+      if (!(fit.condition_number < kMaxCircleCondition) || !fit.covariance.allFinite())
+        throw NotIdentifiable("condition number " + std::to_string(fit.condition_number) +
+                              " (rim points from too few headings)");
+      CircleEstimate c;
+      c.method = "circle_fit";
+      c.center = fit.center;
+      c.radius = fit.radius;
+      c.covariance = fit.covariance;
+      c.rms = fit.rms;
+      c.points = fit.point_count;
+      best = c;
+    } catch (const NotIdentifiable& e) {
+      result.notes.push_back(std::string("circle fit through the ") + options.point_label +
+                             " points: " + e.what());
+    }
+  }
+  if (!best) {
+    for (const auto& d : diametric)
+      if (!best || d.covariance(2, 2) < best->covariance(2, 2)) best = d;
+    if (best)
+      result.notes.push_back("circle from two diametrically opposite " + options.point_label +
+                             " points of one segment (assumes the peg leaned towards the hole "
+                             "centre); rim points from several headings give a proper fit");
+  }
+  if (!best) {
+    result.notes.push_back("no circle: fewer than 3 " + options.point_label + " points");
+    return;
+  }
+  result.circle = best;
+  const std::string source = best->method == "circle_fit" ? "circle_fit" : "circle_diametric";
+  result.parameters[options.circle_center_x] = {best->center.x(), std::sqrt(best->covariance(0, 0)),
+                                                source};
+  result.parameters[options.circle_center_y] = {best->center.y(), std::sqrt(best->covariance(1, 1)),
+                                                source};
+  result.parameters[options.circle_radius] = {best->radius, std::sqrt(best->covariance(2, 2)),
+                                              source};
+}
+
+}  // namespace
+
+EstimationResult estimate_segments(const std::vector<StateModel>& states,
+                                   const std::vector<std::vector<PoseMatrix>>& poses,
+                                   std::vector<Segment> segments,
+                                   const EstimationOptions& options) {
+  Context ctx{poses, {}};
+  std::size_t offset = 0;
+  for (const auto& p : poses) {
+    ctx.sample_offset.push_back(offset);
+    offset += p.size();
+  }
+  EstimationResult result;
+  result.segments = std::move(segments);
+  std::vector<CircleEstimate> diametric;
+  std::vector<std::vector<SegmentPoses>> parts(states.size());
+  std::vector<std::size_t> index(states.size(), SIZE_MAX);
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    if (states[k].contacts.empty()) continue;
+    StateEstimate est = first_pass(ctx, states[k], result, options, parts[k]);
+    if (parts[k].empty()) continue;
+    index[k] = result.states.size();
+    result.states.push_back(std::move(est));
+  }
+  for (std::size_t k = 0; k < states.size(); ++k)
+    if (index[k] != SIZE_MAX)
+      second_pass(states[k], result.states[index[k]], parts[k], result, options);
+  for (std::size_t k = 0; k < states.size(); ++k)
+    if (index[k] != SIZE_MAX)
+      finish_state(states[k], result.states[index[k]], parts[k].size(), result, options, diametric);
+  fit_environment_circle(result, options, diametric);
+  return result;
+}
+
+}  // namespace contactid

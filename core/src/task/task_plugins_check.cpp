@@ -1,0 +1,71 @@
+// check_task_plugins: the task file against the descriptors of the plugins it
+// names, once the registry has loaded them.
+#include <algorithm>
+#include <tuple>
+
+#include "contactid/task/task_config.hpp"
+#include "problem_list.hpp"
+
+namespace contactid {
+namespace {
+
+std::string_view kind_name(PluginKind kind) {
+  return kind == PluginKind::contact_model ? "a contact model" : "a motion constraint";
+}
+
+bool declared(const TaskConfig& config, const std::string& name) {
+  return config.find_parameter(name) != nullptr;
+}
+
+}  // namespace
+
+void check_task_plugins(const TaskConfig& config,
+                        const std::function<std::optional<PluginFacts>(const std::string&)>& lookup,
+                        const std::vector<std::string>& known_names) {
+  task_detail::ProblemList problems(config.source);
+  const std::string known = "; known: " + task_detail::join_names(known_names);
+  std::vector<std::string> used;
+
+  for (const ContactSpec& contact : config.contacts) {
+    for (const auto& [field, name, wanted] :
+         {std::tuple{"model", &contact.model, PluginKind::contact_model},
+          std::tuple{"motion", &contact.motion, PluginKind::motion_constraint}}) {
+      const std::string path = "contacts." + contact.name + "." + field;
+      const std::size_t line = config.line_of(path) != 0 ? config.line_of(path) : contact.line;
+      used.push_back(*name);
+      const std::optional<PluginFacts> facts = lookup(*name);
+      if (!facts) {
+        problems.error(line, path, "unknown plugin '" + *name + "'" + known);
+        continue;
+      }
+      if (facts->kind != wanted) {
+        problems.error(line, path,
+                       "plugin '" + *name + "' is " + std::string(kind_name(facts->kind)) +
+                           ", but " + field + " needs " + std::string(kind_name(wanted)));
+        continue;
+      }
+      if (wanted != PluginKind::contact_model) continue;
+      std::vector<std::string> missing;
+      for (const auto* list : {&facts->parameters, &facts->derived})
+        for (const std::string& parameter : *list)
+          if (!declared(config, parameter) &&
+              std::find(missing.begin(), missing.end(), parameter) == missing.end())
+            missing.push_back(parameter);
+      if (!missing.empty())
+        problems.error(line, path,
+                       "missing parameters: " + task_detail::join_names(missing) + " (plugin '" +
+                           *name + "' estimates them; declare them under parameters:)");
+    }
+  }
+
+  // Names a contact uses have been reported at the contact; the others here.
+  for (std::size_t i = 0; i < config.plugins.size(); ++i) {
+    const std::string& name = config.plugins[i];
+    if (std::find(used.begin(), used.end(), name) != used.end() || lookup(name)) continue;
+    const std::string path = "plugins[" + std::to_string(i) + "]";
+    problems.error(config.line_of(path), path, "unknown plugin '" + name + "'" + known);
+  }
+  problems.throw_if_errors();
+}
+
+}  // namespace contactid

@@ -1,0 +1,117 @@
+// Reading of the `segmentation:` and `estimation:` blocks. Each value is range
+// checked here, so the engines can trust the settings they are given.
+#include <cmath>
+#include <optional>
+
+#include "task_reading.hpp"
+
+namespace contactid::task_detail {
+namespace {
+
+const std::vector<std::string> kFitMethods = {"ls", "tls", "iv"};
+// Same order as the enumerators, so an index converts directly.
+const std::vector<std::string> kAlignments = {"centered", "trailing", "leading"};
+
+std::optional<std::size_t> read_count(Context& ctx, const Entry& e, long long minimum,
+                                      const std::string& rule) {
+  const auto value = read_integer(ctx, e.value, e.line, e.path);
+  if (!value) return std::nullopt;
+  if (*value < minimum) {
+    ctx.problems.error(e.line, e.path, rule + " (got " + std::to_string(*value) + ")");
+    return std::nullopt;
+  }
+  return static_cast<std::size_t>(*value);
+}
+
+/// A number that must satisfy `ok`; `rule` says which range.
+template <typename Predicate>
+std::optional<double> read_ranged(Context& ctx, const Entry& e, Predicate ok,
+                                  const std::string& rule) {
+  const auto value = read_number(ctx, e.value, e.line, e.path);
+  if (!value) return std::nullopt;
+  if (!ok(*value)) {
+    ctx.problems.error(e.line, e.path, rule + " (got " + format_number(*value) + ")");
+    return std::nullopt;
+  }
+  return value;
+}
+
+FitMethod fit_method(std::size_t index) {
+  return index == 0 ? FitMethod::ls : index == 1 ? FitMethod::tls : FitMethod::iv;
+}
+
+void read_circle_fit(Context& ctx, const Entry& section, EstimationSettings& out) {
+  if (section.value.IsNull()) return;  // `circle_fit:` left empty: no circle fit
+  static const std::vector<std::string> keys = {"point_label", "center_x", "center_y", "radius"};
+  if (!section.value.IsMap()) {
+    ctx.problems.error(section.line, section.path, "expected a mapping with " + join_names(keys));
+    return;
+  }
+  CircleFitSpec spec;
+  spec.line = section.line;
+  for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
+    const auto name = read_name(ctx, e.value, e.line, e.path);
+    if (!name) continue;
+    if (e.key == "point_label") spec.point_label = *name;
+    if (e.key == "center_x") spec.center_x = *name;
+    if (e.key == "center_y") spec.center_y = *name;
+    if (e.key == "radius") spec.radius = *name;
+  }
+  for (const std::string& key : keys)
+    if (!section.value[key])
+      ctx.problems.error(section.line, section.path, "missing '" + key + "'");
+  out.circle_fit = spec;
+}
+
+}  // namespace
+
+void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings& out) {
+  static const std::vector<std::string> keys = {
+      "window", "alignment", "r2_threshold", "condition_limit", "estimator", "min_segment_samples"};
+  for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
+    if (e.key == "window") {
+      // One sample cannot be fitted and leaves no residual to judge.
+      if (auto n = read_count(ctx, e, 2, "a window needs at least 2 samples")) out.window = *n;
+    } else if (e.key == "alignment") {
+      if (auto i = read_choice(ctx, e.value, e.line, e.path, kAlignments))
+        out.alignment = static_cast<WindowAlignment>(*i);
+    } else if (e.key == "r2_threshold") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 0.0 && x <= 1.0; }, "must be in (0, 1]"))
+        out.r2_threshold = *v;
+    } else if (e.key == "condition_limit") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 1.0; },
+              "must be at least 1 (no condition number is smaller)"))
+        out.condition_limit = *v;
+    } else if (e.key == "estimator") {
+      if (auto i = read_choice(ctx, e.value, e.line, e.path, kFitMethods))
+        out.estimator = fit_method(*i);
+    } else if (e.key == "min_segment_samples") {
+      if (auto n = read_count(ctx, e, 1, "must be at least 1")) out.min_segment_samples = *n;
+    }
+  }
+}
+
+void read_estimation(Context& ctx, const Entry& section, EstimationSettings& out) {
+  static const std::vector<std::string> keys = {"estimator", "rank_tolerance", "max_std",
+                                                "circle_fit"};
+  for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
+    if (e.key == "estimator") {
+      if (auto i = read_choice(ctx, e.value, e.line, e.path, kFitMethods))
+        out.estimator = fit_method(*i);
+    } else if (e.key == "rank_tolerance") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 0.0 && x < 1.0; }, "must be in (0, 1)"))
+        out.rank_tolerance = *v;
+    } else if (e.key == "max_std") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 0.0; }, "must be positive"))
+        out.max_std = *v;
+    } else if (e.key == "circle_fit") {
+      read_circle_fit(ctx, e, out);
+    }
+  }
+}
+
+}  // namespace contactid::task_detail

@@ -1,0 +1,2 @@
+add_subdirectory(peg_in_hole)
+add_subdirectory(motion)

@@ -1,0 +1,57 @@
+// Contact 2, fixed-point form: the rim point (x, y, h), fixed in W, touches a
+// line of the peg's side fixed in M (the paper's anticipated motion: sliding
+// across the rim without rotating about the axis):
+//   q_m = (u, v, 0) + w e_z,  q_w = (x, y, h);  peg_radius = hypot(u, v).
+#include "peg_geometry.hpp"
+
+namespace contactid::peg {
+namespace {
+
+const char* const kParameters[] = {kSurfaceHeight};
+const CoordinateInfo kCoordinates[] = {{"u", Side::object, CoordinateKind::tangential},
+                                       {"v", Side::object, CoordinateKind::tangential},
+                                       {"w", Side::object, CoordinateKind::axial},
+                                       {"x", Side::environment, CoordinateKind::tangential},
+                                       {"y", Side::environment, CoordinateKind::tangential}};
+const char* const kDerived[] = {kPegRadius};
+
+class C2Fixed final : public ContactModel {
+ public:
+  static const PluginDescriptor& static_descriptor() {
+    static const PluginDescriptor d{"c2_fixed",
+                                    PluginKind::contact_model,
+                                    "hole rim point on a fixed line of the peg's side",
+                                    kParameters,
+                                    1,
+                                    kCoordinates,
+                                    5,
+                                    kDerived,
+                                    1,
+                                    "rim"};
+    return d;
+  }
+  const PluginDescriptor& descriptor() const override { return static_descriptor(); }
+
+  bool describe(const PoseView&, const ContactPointAffine& out) const override {
+    sdk::AffineViews v(out, 1, 5);
+    v.env_parameters.col(0) = Eigen::Vector3d::UnitZ();
+    v.coordinate_columns.col(0) = Eigen::Vector3d::UnitX();
+    v.coordinate_columns.col(1) = Eigen::Vector3d::UnitY();
+    v.coordinate_columns.col(2) = Eigen::Vector3d::UnitZ();
+    v.coordinate_columns.col(3) = Eigen::Vector3d::UnitX();
+    v.coordinate_columns.col(4) = Eigen::Vector3d::UnitY();
+    return true;
+  }
+
+  void derive(std::span<const double>, std::span<const double> coordinates,
+              std::span<double> values, std::span<double> jacobian) const override {
+    // jacobian columns: [h, u, v, w, x, y]
+    std::fill(jacobian.begin(), jacobian.end(), 0.0);
+    radius_from_point(coordinates[0], coordinates[1], values[0], jacobian[1], jacobian[2]);
+  }
+};
+
+}  // namespace
+}  // namespace contactid::peg
+
+CONTACTID_EXPORT_CONTACT_MODEL(contactid::peg::C2Fixed)

@@ -1,0 +1,32 @@
+include(GoogleTest)
+
+# contactid_test(NAME <name> SOURCES <src>... [LIBRARIES <lib>...])
+function(contactid_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${ARG_NAME} PRIVATE
+    CONTACTID_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CONTACTID_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    CONTACTID_PLUGIN_DIR="${CONTACTID_PLUGIN_OUTPUT_DIR}")
+  contactid_warnings(${ARG_NAME})
+  # Tests load the project's plugins from the build tree: build them first.
+  get_property(plugin_targets GLOBAL PROPERTY CONTACTID_PLUGIN_TARGETS)
+  if(plugin_targets)
+    add_dependencies(${ARG_NAME} ${plugin_targets})
+  endif()
+  target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Each folder under tests/unit is one module's suite with its own CMakeLists.
+file(GLOB CONTACTID_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+foreach(dir ${CONTACTID_TEST_DIRS})
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+if(CONTACTID_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

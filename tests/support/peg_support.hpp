@@ -1,0 +1,64 @@
+// Shared by the tests that run the project's own plugins: the registry over
+// the build tree's plugin folder, states bound from plugin names, and the
+// simulator's samples of one phase as poses.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "contactid/closure/state_system.hpp"
+#include "contactid/registry.hpp"
+#include "contactid/sim/simulate.hpp"
+
+namespace contactid::test {
+
+inline const Registry& plugins() {
+  static const Registry registry = Registry::with_search_path({CONTACTID_PLUGIN_DIR});
+  return registry;
+}
+
+inline BoundContact bind(const std::string& name, const std::string& model,
+                         const std::string& motion) {
+  return bind_contact(name, plugins().create_contact_model(model),
+                      plugins().create_motion_constraint(motion));
+}
+
+/// {contact name, model, motion} triples.
+inline StateModel state(std::string name,
+                        const std::vector<std::tuple<std::string, std::string, std::string>>& cs) {
+  StateModel s{std::move(name), {}};
+  for (const auto& [n, m, mo] : cs) s.contacts.push_back(bind(n, m, mo));
+  return s;
+}
+
+inline StateModel c1_tangent() { return state("c1", {{"c1", "c1_tangent", "fixed_in_object"}}); }
+inline StateModel c2_tangent() { return state("c2", {{"c2", "c2_tangent", "pivot_on_edge"}}); }
+inline StateModel c3_tangent() { return state("c3", {{"c3", "c3_tangent", "slide_along_axis"}}); }
+inline StateModel c23_tangent() {
+  return state("c23",
+               {{"c2", "c2_tangent", "pivot_on_edge"}, {"c3", "c3_tangent", "slide_along_axis"}});
+}
+
+/// Poses of the samples of every simulated phase labelled `label`.
+inline std::vector<std::vector<PoseMatrix>> phase_poses(const Trajectory& trajectory,
+                                                        const sim::SimResult& sim,
+                                                        const std::string& label) {
+  std::vector<std::vector<PoseMatrix>> out;
+  for (const auto& seg : sim.truth.segments) {
+    if (seg.state != label) continue;
+    std::vector<PoseMatrix> poses;
+    for (std::size_t i = seg.first_index; i <= seg.last_index; ++i)
+      poses.push_back(to_matrix(trajectory.samples[i]));
+    out.push_back(std::move(poses));
+  }
+  return out;
+}
+
+inline double truth(const sim::SimResult& sim, const std::string& name) {
+  for (const auto& [n, v] : sim.truth.parameters)
+    if (n == name) return v;
+  throw std::out_of_range(name);
+}
+
+}  // namespace contactid::test

@@ -1,0 +1,125 @@
+// contactid-estimate end to end: the DESIGN.md section 2 contract on the
+// shipped example, and a distinct exit code with a clear message per failure.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "contactid/io/pose_io.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kExample = std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole";
+
+struct Run {
+  int code;
+  std::string out;
+};
+
+Run run(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / "contactid_app_test";
+  fs::create_directories(dir);
+  const std::string log = (dir / "log.txt").string();
+  const int status = std::system(
+      (std::string(CONTACTID_ESTIMATE_EXE) + " " + args + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+std::string tmp(const std::string& name) {
+  return (fs::temp_directory_path() / "contactid_app_test" / name).string();
+}
+
+TEST(EstimateCli, ExampleWritesTheContractedOutputs) {
+  const Run r = run("--task " + kExample + "/task.yaml --input " + kExample +
+                    "/insertion.csv --use-labels --output " + tmp("R.json") + " --segmentation " +
+                    tmp("S.csv") + " --truth " + kExample + "/truth.json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(tmp("R.json"));
+  const auto j = nlohmann::json::parse(in);
+  for (const char* name : {"peg_radius", "peg_length", "surface_height", "hole_center_x",
+                           "hole_center_y", "hole_radius"}) {
+    ASSERT_TRUE(j["parameters"].contains(name)) << name;
+    EXPECT_TRUE(j["parameters"][name]["value"].is_number());
+    EXPECT_TRUE(j["parameters"][name]["std"].is_number());
+    EXPECT_TRUE(j["parameters"][name]["source"].is_string());
+  }
+  EXPECT_FALSE(j["segments"].empty());
+  EXPECT_TRUE(j["segments"][0].contains("t_begin"));
+  EXPECT_FALSE(j["rim_points"].empty());
+  EXPECT_EQ(j["rim_points"][0].size(), 2u);
+  EXPECT_TRUE(j["circle_fit"]["center"].is_array());
+  // SEG.csv: one row per input sample, states named as in the task.
+  const auto poses = contactid::io::read_pose_file(kExample + "/insertion.csv");
+  std::ifstream seg(tmp("S.csv"));
+  std::string line;
+  std::getline(seg, line);
+  EXPECT_EQ(line, "t,state");
+  std::size_t rows = 0;
+  while (std::getline(seg, line)) ++rows;
+  EXPECT_EQ(rows, poses.size());
+  EXPECT_NE(r.out.find("peg_radius"), std::string::npos);
+}
+
+TEST(EstimateCli, ThreeInputsAreTrialsOfOnePegAndHole) {
+  const std::string in = " --input " + kExample + "/insertion.csv";
+  const Run r = run("--task " + kExample + "/task.yaml" + in + in + in + " --use-labels --output " +
+                    tmp("R3.json") + " --segmentation " + tmp("S3.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream seg(tmp("S3.csv"));
+  std::string header;
+  std::getline(seg, header);
+  EXPECT_EQ(header, "input,t,state");
+}
+
+TEST(EstimateCli, MissingOptionsAreAUsageError) {
+  const Run r = run("--task " + kExample + "/task.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("missing --input --output"), std::string::npos) << r.out;
+}
+
+TEST(EstimateCli, BadPoseFileNamesFileLineAndReason) {
+  const std::string bad = tmp("bad.csv");
+  std::ofstream(bad) << "t,px,py,pz,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n0.02,0,0,nan,1,0,0,0\n";
+  const Run r = run("--task " + kExample + "/task.yaml --input " + bad + " --use-labels --output " +
+                    tmp("x.json"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find(bad + ":3:"), std::string::npos) << r.out;
+}
+
+TEST(EstimateCli, BadTaskConfigIsExitFour) {
+  const std::string bad = tmp("bad.yaml");
+  std::ofstream(bad)
+      << "task: x\ncontacts:\n  c1: {model: no_such_plugin, motion: fixed_in_object}\n"
+         "states:\n  free: []\n  c1: [c1]\ninitial_state: free\n"
+         "transitions:\n  free: [c1]\n  c1: [free]\n";
+  const Run r = run("--task " + bad + " --input " + kExample +
+                    "/insertion.csv --use-labels --output " + tmp("x.json"));
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("no_such_plugin"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(bad + ":3"), std::string::npos) << r.out;
+}
+
+TEST(EstimateCli, ListPluginsShowsTheProjectPlugins) {
+  const Run r = run("--list-plugins");
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* p :
+       {"c1_tangent", "c2_fixed", "c3_tangent", "pivot_on_edge", "slide_along_axis"})
+    EXPECT_NE(r.out.find(p), std::string::npos) << p;
+}
+
+TEST(EstimateCli, AutomaticSegmentationSaysItIsNotAvailable) {
+  const Run r = run("--task " + kExample + "/task.yaml --input " + kExample +
+                    "/insertion.csv --output " + tmp("x.json"));
+  EXPECT_EQ(r.code, 7) << r.out;
+  EXPECT_NE(r.out.find("--use-labels"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,8 @@
+contactid_test(NAME test_task
+  SOURCES
+    test_task_load.cpp
+    test_task_syntax.cpp
+    test_task_network.cpp
+    test_task_settings.cpp
+    test_task_plugins.cpp
+  LIBRARIES contactid_core yaml-cpp)

@@ -1,0 +1,104 @@
+// Range and type checks of the values in parameters:, segmentation: and
+// estimation:, each reported with its line and the violated rule.
+#include <gtest/gtest.h>
+
+#include "task_test_util.hpp"
+
+namespace contactid {
+namespace {
+
+using test::example_text;
+using test::line_with;
+using test::parse_failure;
+using test::replaced;
+
+struct BadValue {
+  const char* original;  // a line of the example file
+  const char* changed;   // the same line with a bad value
+  const char* reason;    // what the message must say, after "file:line: "
+};
+
+class TaskSettingsBadValue : public testing::TestWithParam<BadValue> {};
+
+TEST_P(TaskSettingsBadValue, IsReportedAtItsLine) {
+  const BadValue& c = GetParam();
+  const std::string text = replaced(example_text(), c.original, c.changed);
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, c.changed), c.reason);
+  EXPECT_EQ(test::problem_count(f->what), 1u) << f->what;
+  EXPECT_EQ(f->line, line_with(text, c.changed));
+  EXPECT_EQ(f->file, test::kSource);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, TaskSettingsBadValue,
+    testing::Values(
+        BadValue{"window: 30", "window: \"abc\"",
+                 "segmentation.window: expected an integer, got 'abc'"},
+        BadValue{"window: 30", "window: 2.5",
+                 "segmentation.window: expected an integer, got '2.5'"},
+        BadValue{"window: 30", "window: 1",
+                 "segmentation.window: a window needs at least 2 samples (got 1)"},
+        BadValue{"window: 30", "window: -4", "segmentation.window: a window needs at least 2"},
+        BadValue{"alignment: centered", "alignment: middle",
+                 "segmentation.alignment: expected one of centered, trailing, leading, got "
+                 "'middle'"},
+        BadValue{"r2_threshold: 0.99", "r2_threshold: 1.5",
+                 "segmentation.r2_threshold: must be in (0, 1] (got 1.5)"},
+        BadValue{"r2_threshold: 0.99", "r2_threshold: 0",
+                 "segmentation.r2_threshold: must be in (0, 1] (got 0)"},
+        BadValue{"r2_threshold: 0.99", "r2_threshold: high",
+                 "segmentation.r2_threshold: expected a finite number, got 'high'"},
+        BadValue{"condition_limit: 1.0e4", "condition_limit: 0.5",
+                 "segmentation.condition_limit: must be at least 1"},
+        BadValue{"condition_limit: 1.0e4", "condition_limit: .inf",
+                 "segmentation.condition_limit: expected a finite number"},
+        BadValue{"estimator: tls", "estimator: svd",
+                 "segmentation.estimator: expected one of ls, tls, iv, got 'svd'"},
+        BadValue{"min_segment_samples: 10", "min_segment_samples: 0",
+                 "segmentation.min_segment_samples: must be at least 1 (got 0)"},
+        BadValue{"estimator: ls ", "estimator: [ls] ",
+                 "estimation.estimator: expected one of ls, tls, iv, got a list"},
+        BadValue{"rank_tolerance: 1.0e-9", "rank_tolerance: 1",
+                 "estimation.rank_tolerance: must be in (0, 1) (got 1)"},
+        BadValue{"max_std: 1.0", "max_std: -1", "estimation.max_std: must be positive (got -1)"},
+        BadValue{"peg_length:     {min: 0.0, max: 1.0}", "peg_length: {min: 2.0, max: 1.0}",
+                 "parameters.peg_length: min (2) is greater than max (1)"},
+        BadValue{"peg_length:     {min: 0.0, max: 1.0}", "peg_length: {min: zero}",
+                 "parameters.peg_length.min: expected a finite number, got 'zero'"},
+        BadValue{"peg_length:     {min: 0.0, max: 1.0}", "peg_length: 0.1",
+                 "parameters.peg_length: expected a mapping, got '0.1'"},
+        BadValue{"    radius: hole_radius", "    radius: hole_radius_mm",
+                 "estimation.circle_fit.radius: unknown parameter 'hole_radius_mm'; declared "
+                 "under parameters: peg_radius, peg_length"},
+        BadValue{"    center_y: hole_center_y", "    center_y: hole_center_x",
+                 "estimation.circle_fit.center_y: parameter 'hole_center_x' is already a result"}));
+
+TEST(TaskSettings, SectionThatIsNotAMapping) {
+  const std::string text =
+      example_text().substr(0, example_text().find("segmentation:")) + "segmentation: fast\n";
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, "segmentation: fast"),
+                 "segmentation: expected a mapping, got 'fast'");
+}
+
+TEST(TaskSettings, CircleFitNeedsAllItsFields) {
+  const std::string text = replaced(example_text(), "    radius: hole_radius\n", "");
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, "  circle_fit:"), "estimation.circle_fit: missing 'radius'");
+}
+
+TEST(TaskSettings, BoundaryValuesAreAccepted) {
+  std::string text = replaced(example_text(), "r2_threshold: 0.99", "r2_threshold: 1");
+  text = replaced(text, "window: 30", "window: 2");
+  text = replaced(text, "condition_limit: 1.0e4", "condition_limit: 1");
+  text = replaced(text, "min_segment_samples: 10", "min_segment_samples: 1");
+  const TaskConfig c = parse_task_config(text, "x.yaml");
+  EXPECT_EQ(c.segmentation.r2_threshold, 1.0);
+  EXPECT_EQ(c.segmentation.window, 2u);
+  EXPECT_EQ(c.segmentation.condition_limit, 1.0);
+  EXPECT_EQ(c.segmentation.min_segment_samples, 1u);
+}
+
+}  // namespace
+}  // namespace contactid
