@@ -16,12 +16,12 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kExample = std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole";
 
-struct Run {
+struct CliRun {
   int code;
   std::string out;
 };
 
-Run run(const std::string& args) {
+CliRun run_cli(const std::string& args) {
   const fs::path dir = fs::temp_directory_path() / "contactid_app_test";
   fs::create_directories(dir);
   const std::string log = (dir / "log.txt").string();
@@ -38,9 +38,10 @@ std::string tmp(const std::string& name) {
 }
 
 TEST(EstimateCli, ExampleWritesTheContractedOutputs) {
-  const Run r = run("--task " + kExample + "/task.yaml --input " + kExample +
-                    "/insertion.csv --use-labels --output " + tmp("R.json") + " --segmentation " +
-                    tmp("S.csv") + " --truth " + kExample + "/truth.json");
+  const CliRun r =
+      run_cli("--task " + kExample + "/task.yaml --input " + kExample +
+              "/insertion.csv --use-labels --output " + tmp("R.json") + " --segmentation " +
+              tmp("S.csv") + " --truth " + kExample + "/truth.json");
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(tmp("R.json"));
   const auto j = nlohmann::json::parse(in);
@@ -70,8 +71,9 @@ TEST(EstimateCli, ExampleWritesTheContractedOutputs) {
 
 TEST(EstimateCli, ThreeInputsAreTrialsOfOnePegAndHole) {
   const std::string in = " --input " + kExample + "/insertion.csv";
-  const Run r = run("--task " + kExample + "/task.yaml" + in + in + in + " --use-labels --output " +
-                    tmp("R3.json") + " --segmentation " + tmp("S3.csv"));
+  const CliRun r =
+      run_cli("--task " + kExample + "/task.yaml" + in + in + in + " --use-labels --output " +
+              tmp("R3.json") + " --segmentation " + tmp("S3.csv"));
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream seg(tmp("S3.csv"));
   std::string header;
@@ -80,7 +82,7 @@ TEST(EstimateCli, ThreeInputsAreTrialsOfOnePegAndHole) {
 }
 
 TEST(EstimateCli, MissingOptionsAreAUsageError) {
-  const Run r = run("--task " + kExample + "/task.yaml");
+  const CliRun r = run_cli("--task " + kExample + "/task.yaml");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("missing --input --output"), std::string::npos) << r.out;
 }
@@ -88,8 +90,8 @@ TEST(EstimateCli, MissingOptionsAreAUsageError) {
 TEST(EstimateCli, BadPoseFileNamesFileLineAndReason) {
   const std::string bad = tmp("bad.csv");
   std::ofstream(bad) << "t,px,py,pz,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n0.02,0,0,nan,1,0,0,0\n";
-  const Run r = run("--task " + kExample + "/task.yaml --input " + bad + " --use-labels --output " +
-                    tmp("x.json"));
+  const CliRun r = run_cli("--task " + kExample + "/task.yaml --input " + bad +
+                           " --use-labels --output " + tmp("x.json"));
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find(bad + ":3:"), std::string::npos) << r.out;
 }
@@ -100,15 +102,15 @@ TEST(EstimateCli, BadTaskConfigIsExitFour) {
       << "task: x\ncontacts:\n  c1: {model: no_such_plugin, motion: fixed_in_object}\n"
          "states:\n  free: []\n  c1: [c1]\ninitial_state: free\n"
          "transitions:\n  free: [c1]\n  c1: [free]\n";
-  const Run r = run("--task " + bad + " --input " + kExample +
-                    "/insertion.csv --use-labels --output " + tmp("x.json"));
+  const CliRun r = run_cli("--task " + bad + " --input " + kExample +
+                           "/insertion.csv --use-labels --output " + tmp("x.json"));
   EXPECT_EQ(r.code, 4) << r.out;
   EXPECT_NE(r.out.find("no_such_plugin"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(bad + ":3"), std::string::npos) << r.out;
 }
 
 TEST(EstimateCli, ListPluginsShowsTheProjectPlugins) {
-  const Run r = run("--list-plugins");
+  const CliRun r = run_cli("--list-plugins");
   EXPECT_EQ(r.code, 0) << r.out;
   for (const char* p :
        {"c1_tangent", "c2_fixed", "c3_tangent", "pivot_on_edge", "slide_along_axis"})
@@ -116,8 +118,8 @@ TEST(EstimateCli, ListPluginsShowsTheProjectPlugins) {
 }
 
 TEST(EstimateCli, AutomaticSegmentationSaysItIsNotAvailable) {
-  const Run r = run("--task " + kExample + "/task.yaml --input " + kExample +
-                    "/insertion.csv --output " + tmp("x.json"));
+  const CliRun r = run_cli("--task " + kExample + "/task.yaml --input " + kExample +
+                           "/insertion.csv --output " + tmp("x.json"));
   EXPECT_EQ(r.code, 7) << r.out;
   EXPECT_NE(r.out.find("--use-labels"), std::string::npos);
 }

@@ -57,7 +57,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "segmentation.estimator: expected one of ls, tls, iv, got 'svd'"},
         BadValue{"min_segment_samples: 10", "min_segment_samples: 0",
                  "segmentation.min_segment_samples: must be at least 1 (got 0)"},
-        BadValue{"estimator: ls ", "estimator: [ls] ",
+        BadValue{"estimator: iv ", "estimator: [iv] ",
                  "estimation.estimator: expected one of ls, tls, iv, got a list"},
         BadValue{"rank_tolerance: 1.0e-9", "rank_tolerance: 1",
                  "estimation.rank_tolerance: must be in (0, 1) (got 1)"},
@@ -72,7 +72,9 @@ INSTANTIATE_TEST_SUITE_P(
                  "estimation.circle_fit.radius: unknown parameter 'hole_radius_mm'; declared "
                  "under parameters: peg_radius, peg_length"},
         BadValue{"    center_y: hole_center_y", "    center_y: hole_center_x",
-                 "estimation.circle_fit.center_y: parameter 'hole_center_x' is already a result"}));
+                 "estimation.circle_fit.center_y: parameter 'hole_center_x' is already a result"}),
+    // Stable, readable test names (the default prints the struct's bytes).
+    [](const testing::TestParamInfo<BadValue>& info) { return "case" + std::to_string(info.index); });
 
 TEST(TaskSettings, SectionThatIsNotAMapping) {
   const std::string text =
