@@ -44,9 +44,7 @@ class C3Fixed final : public ContactModel {
 
   void derive(std::span<const double>, std::span<const double> coordinates,
               std::span<double> values, std::span<double> jacobian) const override {
-    // jacobian columns: [L, u, v, x, y, z]
-    std::fill(jacobian.begin(), jacobian.end(), 0.0);
-    radius_from_point(coordinates[0], coordinates[1], values[0], jacobian[1], jacobian[2]);
+    derive_radius_from_uv(1, coordinates, values, jacobian);
   }
 };
 

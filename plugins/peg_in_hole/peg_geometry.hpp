@@ -6,7 +6,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "contactid/plugin_sdk.hpp"
 
@@ -33,12 +35,18 @@ inline bool lowest_rim_direction(const PoseView& pose, Eigen::Vector3d& directio
   return true;
 }
 
-/// peg_radius = hypot(u, v) for the fixed-point variants, whose contact point
-/// (u, v, 0) lies on the rim. Writes the value and its gradient.
-inline void radius_from_point(double u, double v, double& radius, double& du, double& dv) {
-  radius = std::hypot(u, v);
-  du = radius > 0 ? u / radius : 0.0;
-  dv = radius > 0 ? v / radius : 0.0;
+/// ContactModel::derive of the fixed-point variants: their contact point
+/// (u, v, 0) lies on the rim, so peg_radius = hypot(u, v). u and v are the
+/// model's first two coordinates; the jacobian's columns are
+/// [parameters..., coordinates...].
+inline void derive_radius_from_uv(std::size_t parameter_count, std::span<const double> coordinates,
+                                  std::span<double> values, std::span<double> jacobian) {
+  std::fill(jacobian.begin(), jacobian.end(), 0.0);
+  const double u = coordinates[0], v = coordinates[1];
+  const double radius = std::hypot(u, v);
+  values[0] = radius;
+  jacobian[parameter_count] = radius > 0 ? u / radius : 0.0;
+  jacobian[parameter_count + 1] = radius > 0 ? v / radius : 0.0;
 }
 
 }  // namespace contactid::peg

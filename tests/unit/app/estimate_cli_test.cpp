@@ -21,10 +21,17 @@ struct CliRun {
   std::string out;
 };
 
-CliRun run_cli(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / "contactid_app_test";
+// ctest runs every test as its own process, several at once: each test gets
+// its own folder.
+fs::path test_dir() {
+  const fs::path dir = fs::temp_directory_path() / "contactid_app_test" /
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(dir);
-  const std::string log = (dir / "log.txt").string();
+  return dir;
+}
+
+CliRun run_cli(const std::string& args) {
+  const std::string log = (test_dir() / "log.txt").string();
   const int status = std::system(
       (std::string(CONTACTID_ESTIMATE_EXE) + " " + args + " > " + log + " 2>&1").c_str());
   std::ifstream in(log);
@@ -33,9 +40,7 @@ CliRun run_cli(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
 }
 
-std::string tmp(const std::string& name) {
-  return (fs::temp_directory_path() / "contactid_app_test" / name).string();
-}
+std::string tmp(const std::string& name) { return (test_dir() / name).string(); }
 
 TEST(EstimateCli, ExampleWritesTheContractedOutputs) {
   const CliRun r =
