@@ -80,9 +80,6 @@ std::vector<bool> exact_columns(const LinearSystem& sys) {
 
 namespace {
 
-// IV std above this multiple of the LS std marks an unknown as determined by
-// regressor noise rather than by the motion (see solve_system).
-constexpr double kWeakInstrumentRatio = 3.0;
 
 // Mixed LS-TLS on the unscaled system; falls back to LS (returns false) when
 // the TLS problem is nongeneric.
@@ -145,6 +142,23 @@ Eigen::MatrixXd covariance_of(const LinearSystem& sys, const Eigen::MatrixXd& Z,
 
 }  // namespace
 
+// Share of A^T A that the noise in A makes up, in the worst direction: the
+// largest eigenvalue of (A^T A)^-1 S, where S estimates sum_i dA_i^T dA_i from
+// the rows minus their instruments (A_i - (A_{i-1} + A_{i+1}) / 2 has 3/2 of a
+// row's noise variance and, at these sampling rates, almost none of the
+// motion). This is also the relative attenuation bias of LS in that direction.
+double regressor_noise_share(const LinearSystem& sys, const Eigen::MatrixXd& As,
+                             const Eigen::VectorXd& scale, Eigen::VectorXd* direction = nullptr) {
+  const Eigen::MatrixXd Ds = (sys.A - sys.Z) * scale.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd S = Ds.transpose() * Ds / 1.5;
+  const Eigen::MatrixXd G = As.transpose() * As;
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(S, G);
+  if (ges.info() != Eigen::Success) return 0.0;
+  const Eigen::Index last = ges.eigenvalues().size() - 1;
+  if (direction) *direction = scale.cwiseInverse().asDiagonal() * ges.eigenvectors().col(last);
+  return ges.eigenvalues()(last);
+}
+
 Eigen::MatrixXd estimate_gain(const LinearSystem& sys, const SolveOptions& options,
                               const Eigen::MatrixXd& rhs) {
   Eigen::VectorXd scale = sys.A.colwise().norm().transpose();
@@ -195,6 +209,22 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
     return sol;
   }
 
+  if (sys.Z.rows() == m && sys.Z.cols() == n) {
+    Eigen::VectorXd worst;
+    sol.regressor_noise_share = regressor_noise_share(sys, As, scale, &worst);
+    if (sol.regressor_noise_share > options.max_regressor_noise_share) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "errors in variables: noise in the regressors makes up %.0f%% of the "
+                    "information in the worst direction (limit %.0f%%; scaled condition "
+                    "number %.3g)",
+                    100 * sol.regressor_noise_share, 100 * options.max_regressor_noise_share,
+                    sol.condition_number);
+      sol.reason = buf;
+      sol.unidentifiable.push_back(describe_direction(worst.normalized(), sys.unknowns));
+      return sol;
+    }
+  }
   Eigen::VectorXd x =
       scale.cwiseInverse().asDiagonal() *
       (svd.matrixV() * (s.cwiseInverse().asDiagonal() * (svd.matrixU().transpose() * sys.b)));
@@ -220,25 +250,7 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
   const Eigen::MatrixXd AtA_inv =
       Vs * s.array().square().inverse().matrix().asDiagonal() * Vs.transpose();
   Eigen::MatrixXd cov = covariance_of(sys, sys.A, AtA_inv, e, sol.samples, sol.covariance_method);
-  if (iv) {
-    // Weak instruments: where IV is far less certain than LS, what LS "knows"
-    // about that unknown comes from the noise in A itself (errors in
-    // variables), and IV's own std is unreliable there (heavy tails).
-    const Eigen::MatrixXd cov_iv =
-        covariance_of(sys, sys.Z, ZtA_inv, e, sol.samples, sol.covariance_method);
-    for (Eigen::Index i = 0; i < n; ++i)
-      if (!(cov_iv(i, i) <= kWeakInstrumentRatio * kWeakInstrumentRatio * cov(i, i)))
-        sol.unidentifiable.push_back(sys.unknowns[static_cast<std::size_t>(i)] +
-                                     " (determined by noise in the regressors: IV std " +
-                                     std::to_string(std::sqrt(cov_iv(i, i))) + " vs LS std " +
-                                     std::to_string(std::sqrt(cov(i, i))) + ")");
-    if (!sol.unidentifiable.empty()) {
-      sol.reason =
-          "weak instruments (scaled condition number " + std::to_string(sol.condition_number) + ")";
-      return sol;
-    }
-    cov = cov_iv;
-  }
+  if (iv) cov = covariance_of(sys, sys.Z, ZtA_inv, e, sol.samples, sol.covariance_method);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
   for (Eigen::Index i = 0; i < n; ++i)
     if (std::sqrt(std::max(0.0, eig.eigenvalues()(i))) > options.max_std)

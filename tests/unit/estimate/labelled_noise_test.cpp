@@ -1,7 +1,7 @@
-// Noisy labelled estimation over 50 seeds (issue: 0.05 mm, 0.05 deg, 50 Hz,
-// >= 2 s per state): every state's estimates are unbiased within 2 standard
-// errors of the mean, and the reported std agrees with the spread across
-// seeds within +-30%.
+// Noisy labelled estimation over 50 seeds (0.05 mm, 0.05 deg, 50 Hz, >= 2 s
+// per state): every state's estimates, of both passes, are unbiased within 2
+// standard errors of the mean, and the reported std agrees with the spread
+// across seeds within +-30%.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -16,8 +16,7 @@ struct Tally {
   std::vector<double> stds;
 };
 
-// Runs the 50 seeds and checks the estimates whose key starts with `prefix`.
-void check_states(const std::string& prefix) {
+void check_states() {
   constexpr int kSeeds = 50;
   std::map<std::string, Tally> tallies;  // "state:unknown"
   for (int seed = 1; seed <= kSeeds; ++seed) {
@@ -35,19 +34,32 @@ void check_states(const std::string& prefix) {
     truths["c3.y"] = ins.far_wall.y();
 
     const auto r = estimate_labelled({sim.trajectory}, labelled_options());
+    auto tally = [&](const std::string& key, const Solution& sol) {
+      for (std::size_t i = 0; i < sol.unknowns.size(); ++i) {
+        const auto& name = sol.unknowns[i];
+        tallies[key + ":" + name].errors.push_back(sol.x(static_cast<Eigen::Index>(i)) -
+                                                   truths.at(name));
+        tallies[key + ":" + name].stds.push_back(sol.std_of(i));
+      }
+    };
     for (const auto& st : r.states) {
+      // Final (two-pass) estimates of every state.
       ASSERT_TRUE(st.solution.identifiable) << st.state << ": " << st.solution.reason;
-      for (std::size_t i = 0; i < st.solution.unknowns.size(); ++i) {
-        const auto& name = st.solution.unknowns[i];
-        tallies[st.state + ":" + name].errors.push_back(
-            st.solution.x(static_cast<Eigen::Index>(i)) - truths.at(name));
-        tallies[st.state + ":" + name].stds.push_back(st.solution.std_of(i));
+      tally(st.state, st.solution);
+      if (st.state == "c23") {
+        // Uprighting alone: r, L, h come from regressor noise (LS would shrink
+        // r towards 0), so pass 1 must refuse, naming the cause.
+        EXPECT_FALSE(st.first_pass.identifiable);
+        EXPECT_NE(st.first_pass.reason.find("errors in variables"), std::string::npos)
+            << st.first_pass.reason;
+      } else {
+        ASSERT_TRUE(st.first_pass.identifiable) << st.state << ": " << st.first_pass.reason;
+        tally(st.state + "/pass1", st.first_pass);
       }
     }
   }
-  ASSERT_GE(tallies.size(), 10u);  // c1: 3, c2: 4, c23: 7
+  ASSERT_GE(tallies.size(), 21u);  // final c1: 3, c2: 4, c23: 7; pass 1 c1: 3, c2: 4
   for (const auto& [key, t] : tallies) {
-    if (key.rfind(prefix, 0) != 0) continue;
     ASSERT_EQ(t.errors.size(), static_cast<std::size_t>(kSeeds)) << key;
     double mean = 0, mean_std = 0;
     for (std::size_t i = 0; i < t.errors.size(); ++i) {
@@ -65,15 +77,7 @@ void check_states(const std::string& prefix) {
   }
 }
 
-TEST(LabelledNoise, ContactOneIsUnbiasedWithHonestStdOverFiftySeeds) { check_states("c1:"); }
-
-// Known failure, left open in the tracker: for c2 and c23 the reported std of
-// the rim points and of the radius is 2-5x below the spread across seeds
-// (rare seeds far off: weak instruments under orientation noise), and c23's
-// own estimate of r, L, h is errors-in-variables dominated (reported as not
-// identifiable, so pass 2 fixes them from c1 and c2). Enable with
-// --gtest_also_run_disabled_tests to see the figures.
-TEST(LabelledNoise, DISABLED_EveryStateIsUnbiasedWithHonestStdOverFiftySeeds) { check_states(""); }
+TEST(LabelledNoise, EveryStateIsUnbiasedWithHonestStdOverFiftySeeds) { check_states(); }
 
 }  // namespace
 }  // namespace contactid::test

@@ -18,9 +18,12 @@
 //   independent from sample to sample the instruments are uncorrelated with
 //   a row's own noise, so IV is consistent where LS is not; its covariance is
 //   the clustered sandwich (Z^T A)^-1 (sum_s Z_s^T e_s e_s^T Z_s) (A^T Z)^-1.
-//   An unknown whose IV std exceeds 3 times its LS std is reported as not
-//   identifiable (weak instruments): the motion does not determine it, only
-//   the noise seems to.
+// * Errors in variables: with instruments available, the noise in A is
+//   estimated from A - Z (second differences along the trajectory) and the
+//   system is not identifiable when, in some direction, more than
+//   max_regressor_noise_share of A^T A is that noise: there the motion does
+//   not determine the unknowns, the noise only seems to (LS is attenuated by
+//   that share, and IV's instruments are weak).
 // * R^2 = 1 - SSR / SST, SST taken about the mean of each row kind.
 // * condition_number: of A with columns scaled to unit norm (scale free).
 // * Identifiability is decided on the unscaled singular values: a direction
@@ -51,6 +54,9 @@ struct SolveOptions {
   Estimator estimator = Estimator::ls;
   double rank_tolerance = 1e-9;
   double max_std = 1.0;
+  /// Largest tolerated share of the regressors' information that is noise
+  /// (needs the system's instruments Z; see regressor_noise_share below).
+  double max_regressor_noise_share = 0.1;
 };
 
 struct Solution {
@@ -64,6 +70,8 @@ struct Solution {
   std::size_t rows = 0;
   std::size_t samples = 0;
   std::string covariance_method;            ///< "cluster-robust" or "classical"
+  /// Worst-direction share of A^T A due to noise in A (0 when Z is absent).
+  double regressor_noise_share = 0.0;
   std::vector<std::string> unidentifiable;  ///< directions, e.g. "0.71*c1.u + 0.71*c1.v"
   std::string reason;                       ///< why not identifiable
 
