@@ -241,11 +241,43 @@ void second_pass(const StateModel& state, StateEstimate& est,
   est.solution = full;
 }
 
+// The window constants given the globals: their covariance were the globals
+// exact (C) and their sensitivity to the globals (K = -G A_g).
+struct ConditionalModel {
+  bool valid = false;
+  Eigen::Index global_count = 0;
+  Eigen::MatrixXd K, C;
+};
+
+ConditionalModel conditional_model(const StateModel& state, const std::vector<SegmentPoses>& parts,
+                                   const Solution& sol, const EstimationOptions& options) {
+  ConditionalModel out;
+  const LinearSystem sys = build_state_system(state, parts);
+  const auto g = static_cast<Eigen::Index>(state.global_parameters().size());
+  const Eigen::Index l = sys.cols() - g;
+  if (l <= 0) return out;
+  LinearSystem reduced;
+  reduced.A = sys.A.rightCols(l);
+  reduced.Z = sys.Z.rightCols(l);
+  reduced.b = sys.b - sys.A.leftCols(g) * sol.x.head(g);
+  reduced.row_kind = sys.row_kind;
+  reduced.row_sample = sys.row_sample;
+  reduced.unknowns.assign(sys.unknowns.begin() + g, sys.unknowns.end());
+  const Solution r = solve_system(reduced, options.solve);
+  if (!r.identifiable) return out;
+  out.valid = true;
+  out.global_count = g;
+  out.K = -estimate_gain(reduced, options.solve, sys.A.leftCols(g));
+  out.C = r.covariance;
+  return out;
+}
+
 // Derived quantities, environment points and the diametric circle of a
 // state's final estimate.
-void finish_state(const StateModel& state, StateEstimate& est, std::size_t segment_count,
-                  EstimationResult& result, const EstimationOptions& options,
-                  std::vector<CircleEstimate>& diametric) {
+void finish_state(const StateModel& state, StateEstimate& est,
+                  const std::vector<SegmentPoses>& parts, EstimationResult& result,
+                  const EstimationOptions& options, std::vector<CircleEstimate>& diametric) {
+  const std::size_t segment_count = parts.size();
   const Solution& sol = est.solution;
   if (!sol.identifiable) {
     std::string note = "state " + state.name + ": not identifiable: " + sol.reason;
@@ -282,6 +314,7 @@ void finish_state(const StateModel& state, StateEstimate& est, std::size_t segme
     }
     local += contact.constant_coordinates.size();
   }
+  const ConditionalModel cond = conditional_model(state, parts, sol, options);
   for (std::size_t s = 0; s < segment_count; ++s) {
     std::vector<Eigen::Index> cols;
     for (std::size_t k = 0; k < point_cols.size(); ++k) {
@@ -294,6 +327,15 @@ void finish_state(const StateModel& state, StateEstimate& est, std::size_t segme
       pt.point = Eigen::Vector2d(sol.x(cx), sol.x(cy));
       pt.covariance << sol.covariance(cx, cx), sol.covariance(cx, cy), sol.covariance(cy, cx),
           sol.covariance(cy, cy);
+      if (cond.valid) {
+        const Eigen::Index lx = cx - cond.global_count, ly = cy - cond.global_count;
+        for (Eigen::Index g = 0; g < cond.global_count; ++g)
+          pt.sensitivity[sol.unknowns[static_cast<std::size_t>(g)]] =
+              Eigen::Vector2d(cond.K(lx, g), cond.K(ly, g));
+        pt.conditional_covariance << cond.C(lx, lx), cond.C(lx, ly), cond.C(ly, lx), cond.C(ly, ly);
+      } else {
+        pt.conditional_covariance = pt.covariance;
+      }
       result.points.push_back(pt);
       cols.push_back(cx);
       cols.push_back(cy);
@@ -324,6 +366,50 @@ void finish_state(const StateModel& state, StateEstimate& est, std::size_t segme
   }
 }
 
+// Covariance of the geometric circle fit from the points' error model: the
+// points share the errors of the global parameters (a wrong peg radius moves
+// every rim point radially), which the fit's own residual scatter cannot see.
+// First order: d(c, R) = -(J^T J)^-1 J^T dr, dr_i = u_i^T dp_i with u_i the
+// unit radial direction and J_i = (-u_i^T, -1).
+Eigen::Matrix3d propagated_circle_covariance(const EstimationResult& result,
+                                             const Eigen::Vector2d& center,
+                                             const Eigen::Matrix3d& scatter_covariance) {
+  const auto n = static_cast<Eigen::Index>(result.points.size());
+  Eigen::MatrixXd J(n, 3);
+  std::vector<Eigen::Vector2d> u(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    u[i] = (result.points[i].point - center).normalized();
+    J.row(i) << -u[i].x(), -u[i].y(), -1.0;
+  }
+  const Eigen::Matrix3d JtJ_inv = (J.transpose() * J).inverse();
+  // T_i = d(c, R)/d p_i, 3 x 2.
+  std::vector<Eigen::Matrix<double, 3, 2>> T(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) T[i] = -JtJ_inv * J.row(i).transpose() * u[i].transpose();
+
+  std::vector<std::string> globals;
+  for (const auto& p : result.points)
+    for (const auto& [g, k] : p.sensitivity)
+      if (std::find(globals.begin(), globals.end(), g) == globals.end() &&
+          result.parameters.count(g))
+        globals.push_back(g);
+  const Eigen::MatrixXd Cg = fixed_covariance(globals, result);
+  Eigen::Matrix3d independent = Eigen::Matrix3d::Zero();
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(3, static_cast<Eigen::Index>(globals.size()));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& p = result.points[i];
+    independent += T[i] * p.conditional_covariance * T[i].transpose();
+    for (std::size_t g = 0; g < globals.size(); ++g) {
+      auto it = p.sensitivity.find(globals[g]);
+      if (it != p.sensitivity.end()) S.col(static_cast<Eigen::Index>(g)) += T[i] * it->second;
+    }
+  }
+  // The independent part is at least what the fit's own scatter shows
+  // (model misfit, correlations between points of one segment).
+  if (scatter_covariance.allFinite() && scatter_covariance.trace() > independent.trace())
+    independent = scatter_covariance;
+  return independent + S * Cg * S.transpose();
+}
+
 void fit_environment_circle(EstimationResult& result, const EstimationOptions& options,
                             const std::vector<CircleEstimate>& diametric) {
   if (options.circle_radius.empty()) return;
@@ -343,7 +429,7 @@ void fit_environment_circle(EstimationResult& result, const EstimationOptions& o
       c.method = "circle_fit";
       c.center = fit.center;
       c.radius = fit.radius;
-      c.covariance = fit.covariance;
+      c.covariance = propagated_circle_covariance(result, fit.center, fit.covariance);
       c.rms = fit.rms;
       c.points = fit.point_count;
       best = c;
@@ -403,7 +489,7 @@ EstimationResult estimate_segments(const std::vector<StateModel>& states,
       second_pass(states[k], result.states[index[k]], parts[k], result, options);
   for (std::size_t k = 0; k < states.size(); ++k)
     if (index[k] != SIZE_MAX)
-      finish_state(states[k], result.states[index[k]], parts[k].size(), result, options, diametric);
+      finish_state(states[k], result.states[index[k]], parts[k], result, options, diametric);
   fit_environment_circle(result, options, diametric);
   return result;
 }

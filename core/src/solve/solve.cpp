@@ -80,7 +80,6 @@ std::vector<bool> exact_columns(const LinearSystem& sys) {
 
 namespace {
 
-
 // Mixed LS-TLS on the unscaled system; falls back to LS (returns false) when
 // the TLS problem is nongeneric.
 bool mixed_ls_tls(const LinearSystem& sys, Eigen::VectorXd& x) {

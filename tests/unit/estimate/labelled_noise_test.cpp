@@ -81,3 +81,32 @@ TEST(LabelledNoise, EveryStateIsUnbiasedWithHonestStdOverFiftySeeds) { check_sta
 
 }  // namespace
 }  // namespace contactid::test
+
+namespace contactid::test {
+namespace {
+
+// The hole from the rim points, with the points' shared dependence on the
+// peg's radius and length carried into its std: one insertion (diametric
+// points of c23) and three insertions (circle fit), 20 seeds each.
+void check_hole_within_three_std(int insertions) {
+  for (int seed = 101; seed <= 120; ++seed) {
+    sim::SimConfig config;
+    config.seed = static_cast<std::uint64_t>(seed);
+    config.insertions = insertions;
+    config.position_noise = 0.05e-3;
+    config.orientation_noise = 0.05 * sim::kDeg;
+    const auto sim = sim::simulate(config);
+    const auto r = estimate_labelled({sim.trajectory}, labelled_options());
+    for (const char* name : {"hole_center_x", "hole_center_y", "hole_radius"}) {
+      const auto& p = r.parameters.at(name);
+      EXPECT_LT(std::abs(p.value - truth(sim, name)), 3.0 * p.std)
+          << name << " seed " << seed << " from " << p.source;
+    }
+  }
+}
+
+TEST(LabelledNoise, HoleFromOneInsertionIsWithinThreeStd) { check_hole_within_three_std(1); }
+TEST(LabelledNoise, HoleFromThreeInsertionsIsWithinThreeStd) { check_hole_within_three_std(3); }
+
+}  // namespace
+}  // namespace contactid::test

@@ -53,6 +53,12 @@ struct EnvironmentPoint {
   std::size_t segment = 0;  ///< index into EstimationResult::segments
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  /// Error model for combining points: dp = sum_g sensitivity[g] dg + e, with
+  /// dg the errors of the global parameters (shared by all points, so the
+  /// points' errors are correlated) and e independent, of covariance
+  /// conditional_covariance (the point's covariance were the globals exact).
+  std::map<std::string, Eigen::Vector2d> sensitivity;
+  Eigen::Matrix2d conditional_covariance = Eigen::Matrix2d::Zero();
 };
 
 struct WindowEstimate {

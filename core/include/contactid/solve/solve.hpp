@@ -69,7 +69,7 @@ struct Solution {
   double residual_std = std::numeric_limits<double>::quiet_NaN();
   std::size_t rows = 0;
   std::size_t samples = 0;
-  std::string covariance_method;            ///< "cluster-robust" or "classical"
+  std::string covariance_method;  ///< "cluster-robust" or "classical"
   /// Worst-direction share of A^T A due to noise in A (0 when Z is absent).
   double regressor_noise_share = 0.0;
   std::vector<std::string> unidentifiable;  ///< directions, e.g. "0.71*c1.u + 0.71*c1.v"
