@@ -17,7 +17,7 @@ using nlohmann::json;
 // JSON has no NaN or Inf; a value that is not finite is written as null.
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json solution_json(const StateEstimate& s, const EstimationResult& r) {
+json solution_json(const StateEstimate& s) {
   json j;
   j["state"] = s.state;
   j["segments"] = s.segments;
@@ -26,6 +26,11 @@ json solution_json(const StateEstimate& s, const EstimationResult& r) {
   j["condition_number"] = number(s.solution.condition_number);
   j["residual_std"] = number(s.solution.residual_std);
   j["rows"] = s.solution.rows;
+  j["fixed_from_other_states"] = s.fixed;
+  j["first_pass"] = {{"identifiable", s.first_pass.identifiable},
+                     {"reason", s.first_pass.reason},
+                     {"condition_number", number(s.first_pass.condition_number)},
+                     {"unidentifiable_directions", s.first_pass.unidentifiable}};
   j["samples"] = s.solution.samples;
   if (!s.solution.identifiable) {
     j["reason"] = s.solution.reason;
@@ -46,7 +51,6 @@ json solution_json(const StateEstimate& s, const EstimationResult& r) {
                        {"value", d.value},
                        {"std", number(d.std)}});
   j["derived"] = derived;
-  (void)r;
   return j;
 }
 
@@ -99,7 +103,7 @@ std::string result_json(const EstimationResult& r, const std::vector<Trajectory>
   }
 
   json states = json::array();
-  for (const auto& s : r.states) states.push_back(solution_json(s, r));
+  for (const auto& s : r.states) states.push_back(solution_json(s));
   j["states"] = states;
 
   json windows = json::array();

@@ -74,7 +74,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"    center_y: hole_center_y", "    center_y: hole_center_x",
                  "estimation.circle_fit.center_y: parameter 'hole_center_x' is already a result"}),
     // Stable, readable test names (the default prints the struct's bytes).
-    [](const testing::TestParamInfo<BadValue>& info) { return "case" + std::to_string(info.index); });
+    [](const testing::TestParamInfo<BadValue>& info) {
+      return "case" + std::to_string(info.index);
+    });
 
 TEST(TaskSettings, SectionThatIsNotAMapping) {
   const std::string text =
