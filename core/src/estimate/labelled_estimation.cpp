@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <set>
 
 #include "contactid/errors.hpp"
 #include "contactid/fit/circle_fit.hpp"
@@ -474,6 +475,14 @@ EstimationResult estimate_segments(const std::vector<StateModel>& states,
   }
   EstimationResult result;
   result.segments = std::move(segments);
+  std::set<std::string> unknown_labels;
+  for (const auto& seg : result.segments)
+    if (std::none_of(states.begin(), states.end(),
+                     [&](const StateModel& m) { return m.name == seg.state; }))
+      unknown_labels.insert(seg.state);
+  for (const auto& label : unknown_labels)
+    result.notes.push_back("label '" + label +
+                           "' is not a state of the task: its samples are not used");
   std::vector<CircleEstimate> diametric;
   std::vector<std::vector<SegmentPoses>> parts(states.size());
   std::vector<std::size_t> index(states.size(), SIZE_MAX);

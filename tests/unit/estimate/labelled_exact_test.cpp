@@ -58,6 +58,16 @@ TEST(LabelledExact, ThreeTrialsAsThreeInputs) {
   EXPECT_EQ(seen.size(), 3u);
 }
 
+TEST(LabelledExact, LabelsThatAreNoStateAreNamedInTheNotes) {
+  auto sim = sim::simulate(sim::SimConfig{});
+  for (auto& l : sim.exact.labels)
+    if (l == "free") l = "hovering";
+  const auto r = estimate_labelled({sim.exact}, labelled_options());
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.front().find("label 'hovering' is not a state of the task"), std::string::npos)
+      << r.notes.front();
+}
+
 TEST(LabelledExact, BestStdSourceIsRecorded) {
   const auto sim = sim::simulate(sim::SimConfig{});
   const auto r = estimate_labelled({sim.exact}, labelled_options());
