@@ -141,13 +141,31 @@ Eigen::MatrixXd covariance_of(const LinearSystem& sys, const Eigen::MatrixXd& Z,
 
 }  // namespace
 
+namespace {
+
+// Column norms, used to scale A's columns to unit norm (zero columns kept).
+Eigen::VectorXd column_scale(const Eigen::MatrixXd& A) {
+  Eigen::VectorXd scale = A.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < scale.size(); ++j)
+    if (!(scale(j) > 0)) scale(j) = 1.0;
+  return scale;
+}
+
+// QR of D Z^T A D, D = diag(1 / scale): the column scaling keeps the IV normal
+// matrix as well conditioned as the problem allows. x = D qr.solve(D Z^T b).
+Eigen::ColPivHouseholderQR<Eigen::MatrixXd> scaled_iv_qr(const LinearSystem& sys,
+                                                         const Eigen::VectorXd& scale) {
+  const Eigen::MatrixXd Ds = scale.cwiseInverse().asDiagonal();
+  return Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(Ds * (sys.Z.transpose() * sys.A) * Ds);
+}
+
 // Share of A^T A that the noise in A makes up, in the worst direction: the
 // largest eigenvalue of (A^T A)^-1 S, where S estimates sum_i dA_i^T dA_i from
 // the rows minus their instruments (A_i - (A_{i-1} + A_{i+1}) / 2 has 3/2 of a
 // row's noise variance and, at these sampling rates, almost none of the
 // motion). This is also the relative attenuation bias of LS in that direction.
 double regressor_noise_share(const LinearSystem& sys, const Eigen::MatrixXd& As,
-                             const Eigen::VectorXd& scale, Eigen::VectorXd* direction = nullptr) {
+                             const Eigen::VectorXd& scale, Eigen::VectorXd* direction) {
   const Eigen::MatrixXd Ds = (sys.A - sys.Z) * scale.cwiseInverse().asDiagonal();
   const Eigen::MatrixXd S = Ds.transpose() * Ds / 1.5;
   const Eigen::MatrixXd G = As.transpose() * As;
@@ -158,16 +176,14 @@ double regressor_noise_share(const LinearSystem& sys, const Eigen::MatrixXd& As,
   return ges.eigenvalues()(last);
 }
 
+}  // namespace
+
 Eigen::MatrixXd estimate_gain(const LinearSystem& sys, const SolveOptions& options,
                               const Eigen::MatrixXd& rhs) {
-  Eigen::VectorXd scale = sys.A.colwise().norm().transpose();
-  for (Eigen::Index j = 0; j < scale.size(); ++j)
-    if (!(scale(j) > 0)) scale(j) = 1.0;
+  const Eigen::VectorXd scale = column_scale(sys.A);
   const Eigen::MatrixXd Ds = scale.cwiseInverse().asDiagonal();
-  if (options.estimator == Estimator::iv && sys.Z.rows() == sys.A.rows()) {
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Ds * (sys.Z.transpose() * sys.A) * Ds);
-    return Ds * qr.solve(Ds * (sys.Z.transpose() * rhs));
-  }
+  if (options.estimator == Estimator::iv && sys.Z.rows() == sys.A.rows())
+    return Ds * scaled_iv_qr(sys, scale).solve(Ds * (sys.Z.transpose() * rhs));
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(sys.A * Ds);
   return Ds * qr.solve(rhs);
 }
@@ -194,9 +210,7 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
     if (!(sr(i) > options.rank_tolerance * sr(0)))
       sol.unidentifiable.push_back(describe_direction(raw.matrixV().col(i), sys.unknowns));
 
-  Eigen::VectorXd scale = sys.A.colwise().norm().transpose();
-  for (Eigen::Index j = 0; j < n; ++j)
-    if (!(scale(j) > 0)) scale(j) = 1.0;
+  const Eigen::VectorXd scale = column_scale(sys.A);
   const Eigen::MatrixXd As = sys.A * scale.cwiseInverse().asDiagonal();
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(As, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd.singularValues();
@@ -234,9 +248,8 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
   const bool iv = options.estimator == Estimator::iv && sys.Z.rows() == m && sys.Z.cols() == n;
   Eigen::MatrixXd ZtA_inv;
   if (iv) {
-    // Column scaling keeps Z^T A as well conditioned as the problem allows.
     const Eigen::MatrixXd Ds = scale.cwiseInverse().asDiagonal();
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Ds * (sys.Z.transpose() * sys.A) * Ds);
+    const auto qr = scaled_iv_qr(sys, scale);
     x = Ds * qr.solve(Ds * (sys.Z.transpose() * sys.b));
     ZtA_inv = Ds * qr.inverse() * Ds;
   }
@@ -244,12 +257,16 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
   sol.residual_std = std::sqrt(e.squaredNorm() / static_cast<double>(m - n));
   sol.r2 = centred_r2(sys, x);
 
-  // (A^T A)^-1 through the scaled SVD, better conditioned than forming A^T A.
-  const Eigen::MatrixXd Vs = scale.cwiseInverse().asDiagonal() * svd.matrixV();
-  const Eigen::MatrixXd AtA_inv =
-      Vs * s.array().square().inverse().matrix().asDiagonal() * Vs.transpose();
-  Eigen::MatrixXd cov = covariance_of(sys, sys.A, AtA_inv, e, sol.samples, sol.covariance_method);
-  if (iv) cov = covariance_of(sys, sys.Z, ZtA_inv, e, sol.samples, sol.covariance_method);
+  Eigen::MatrixXd cov;
+  if (iv) {
+    cov = covariance_of(sys, sys.Z, ZtA_inv, e, sol.samples, sol.covariance_method);
+  } else {
+    // (A^T A)^-1 through the scaled SVD, better conditioned than forming A^T A.
+    const Eigen::MatrixXd Vs = scale.cwiseInverse().asDiagonal() * svd.matrixV();
+    const Eigen::MatrixXd AtA_inv =
+        Vs * s.array().square().inverse().matrix().asDiagonal() * Vs.transpose();
+    cov = covariance_of(sys, sys.A, AtA_inv, e, sol.samples, sol.covariance_method);
+  }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
   for (Eigen::Index i = 0; i < n; ++i)
     if (std::sqrt(std::max(0.0, eig.eigenvalues()(i))) > options.max_std)

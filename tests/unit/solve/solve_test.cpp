@@ -190,5 +190,69 @@ TEST(Covariance, ClusterRobustMatchesMonteCarloWithCorrelatedHeteroscedasticRows
   }
 }
 
+// IV against its definition, x = (Z^T A)^-1 Z^T b, solved plainly.
+TEST(InstrumentalVariables, MatchesTheDefinition) {
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> g;
+  LinearSystem s = random_system(60, 3, rng);
+  s.b = s.A * Eigen::Vector3d(0.3, -1.0, 2.0) +
+        0.01 * Eigen::VectorXd::NullaryExpr(s.rows(), [&] { return g(rng); });
+  s.Z = s.A + 0.01 * Eigen::MatrixXd::NullaryExpr(s.rows(), 3, [&] { return g(rng); });
+  SolveOptions o;
+  o.estimator = Estimator::iv;
+  const Solution sol = solve_system(s, o);
+  ASSERT_TRUE(sol.identifiable) << sol.reason;
+  const Eigen::VectorXd ref = (s.Z.transpose() * s.A).lu().solve(s.Z.transpose() * s.b);
+  EXPECT_LT((sol.x - ref).norm(), 1e-10 * ref.norm());
+}
+
+// A smooth regressor measured with noise: LS is attenuated by
+// var(noise) / var(regressor), IV with neighbour instruments is not.
+TEST(InstrumentalVariables, RemovesTheAttenuationOfNoisyRegressors) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g;
+  const int n = 4000;
+  const double beta = 2.0, sigma = 0.05;
+  LinearSystem s;
+  s.A.resize(n, 2);
+  s.b.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double x = std::sin(0.01 * i);  // smooth: neighbours share it
+    s.A(i, 0) = 1.0;
+    s.A(i, 1) = x + sigma * g(rng);
+    s.b(i) = 0.5 + beta * x + 0.01 * g(rng);
+    s.row_kind.push_back(0);
+    s.row_sample.push_back(i);
+  }
+  s.unknowns = {"a", "k"};
+  s.Z = s.A;
+  for (int i = 1; i + 1 < n; ++i) s.Z.row(i) = 0.5 * (s.A.row(i - 1) + s.A.row(i + 1));
+  SolveOptions ls, iv;
+  iv.estimator = Estimator::iv;
+  const Solution l = solve_system(s, ls), v = solve_system(s, iv);
+  ASSERT_TRUE(l.identifiable && v.identifiable);
+  const double attenuation = 0.5 / (0.5 + sigma * sigma);  // var(sin) = 1/2
+  EXPECT_NEAR(l.x(1), beta * attenuation, 4 * l.std_of(1));
+  EXPECT_GT(beta - l.x(1), 3 * l.std_of(1)) << "LS should be visibly attenuated";
+  EXPECT_NEAR(v.x(1), beta, 3 * v.std_of(1));
+  // The estimated regressor-noise share is the attenuation, sigma^2 / var(x).
+  EXPECT_NEAR(v.regressor_noise_share, sigma * sigma / 0.5, 0.3 * sigma * sigma / 0.5);
+}
+
+TEST(InstrumentalVariables, DirectionsCarriedByRegressorNoiseAreNotIdentifiable) {
+  std::mt19937_64 rng(10);
+  std::normal_distribution<double> g;
+  LinearSystem s = random_system(100, 3, rng);
+  s.b = s.A * Eigen::Vector3d(1, 2, 3);
+  // Instruments that share nothing with column 2: all of it is "noise".
+  s.Z = s.A;
+  s.Z.col(2) = Eigen::VectorXd::NullaryExpr(s.rows(), [&] { return 0.1 * g(rng); });
+  const Solution sol = solve_system(s, {});
+  EXPECT_FALSE(sol.identifiable);
+  EXPECT_NE(sol.reason.find("errors in variables"), std::string::npos) << sol.reason;
+  ASSERT_FALSE(sol.unidentifiable.empty());
+  EXPECT_NE(sol.unidentifiable[0].find("x2"), std::string::npos) << sol.unidentifiable[0];
+}
+
 }  // namespace
 }  // namespace contactid
