@@ -19,4 +19,11 @@ target_link_libraries(contactid_core
   PUBLIC contactid_plugin_api Eigen3::Eigen
   PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json)
 contactid_warnings(contactid_core)
-install(TARGETS contactid_plugin_api contactid_core LIBRARY DESTINATION lib)
+# Installed as contactid::plugin_api and contactid::core (cmake/ContactidInstall.cmake).
+# Consumers need C++20 for the headers (std::span); the libraries find each
+# other beside themselves.
+target_compile_features(contactid_plugin_api PUBLIC cxx_std_20)
+set_target_properties(contactid_plugin_api PROPERTIES EXPORT_NAME plugin_api INSTALL_RPATH "\$ORIGIN")
+set_target_properties(contactid_core PROPERTIES EXPORT_NAME core INSTALL_RPATH "\$ORIGIN")
+install(TARGETS contactid_plugin_api contactid_core EXPORT contactidTargets LIBRARY DESTINATION lib)
+install(DIRECTORY include/ DESTINATION include)

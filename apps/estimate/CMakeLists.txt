@@ -1,8 +1,9 @@
 # The estimator's pieces other than main() live in a library the tests link.
-add_library(contactid_estimate_lib STATIC src/task_binding.cpp src/result_output.cpp)
+add_library(contactid_estimate_lib STATIC src/task_binding.cpp src/result_output.cpp
+  src/segmentation_output.cpp)
 target_include_directories(contactid_estimate_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(contactid_estimate_lib
-  PUBLIC contactid_core contactid_registry PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC contactid_core contactid_registry nlohmann_json::nlohmann_json)
 contactid_warnings(contactid_estimate_lib)
 
 add_executable(contactid_estimate src/main.cpp)
@@ -12,4 +13,7 @@ contactid_warnings(contactid_estimate)
 # The estimator is useless without the project's plugins beside it.
 get_property(plugin_targets GLOBAL PROPERTY CONTACTID_PLUGIN_TARGETS)
 add_dependencies(contactid_estimate ${plugin_targets})
+# Installed in <prefix>/bin; it finds libcontactid_*.so in <prefix>/lib without
+# LD_LIBRARY_PATH and its plugins in <prefix>/lib/contactid/plugins.
+set_target_properties(contactid_estimate PROPERTIES INSTALL_RPATH "\$ORIGIN/../lib")
 install(TARGETS contactid_estimate RUNTIME DESTINATION bin)

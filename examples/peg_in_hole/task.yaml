@@ -28,7 +28,7 @@ transitions:                    # allowed successors of each state
   c1: [free, c2]
   c2: [free, c1, c3, c23]
   c3: [free, c2, c23]
-  c23: [free, c2, c3]
+  c23: [free, c2]
 incompatible: []                # pairs of contacts that cannot be active together
 segmentation:                   # moving-window fits that label each sample with a state
   window: 30                    # samples (paper: 30)

@@ -1,13 +1,16 @@
 // contactid-estimate: geometry of a held object and its environment from a
 // tool-pose stream (DESIGN.md section 2 fixes this command line).
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <fstream>
 #include <iostream>
 
 #include "contactid/app/exit_codes.hpp"
 #include "contactid/app/result_output.hpp"
+#include "contactid/app/segmentation_output.hpp"
 #include "contactid/app/task_binding.hpp"
 #include "contactid/errors.hpp"
+#include "contactid/estimate/task_options.hpp"
 #include "contactid/io/pose_io.hpp"
 
 namespace po = boost::program_options;
@@ -28,27 +31,6 @@ struct Options {
   bool list_plugins = false;
 };
 
-Estimator to_estimator(FitMethod m) {
-  return m == FitMethod::ls ? Estimator::ls : m == FitMethod::tls ? Estimator::tls : Estimator::iv;
-}
-
-EstimationOptions estimation_options(const TaskConfig& task) {
-  EstimationOptions o;
-  o.solve.estimator = to_estimator(task.estimation.estimator);
-  o.solve.rank_tolerance = task.estimation.rank_tolerance;
-  o.solve.max_std = task.estimation.max_std;
-  o.window_solve = o.solve;
-  o.window_solve.estimator = to_estimator(task.segmentation.estimator);
-  o.window = task.segmentation.window;
-  if (task.estimation.circle_fit) {
-    o.point_label = task.estimation.circle_fit->point_label;
-    o.circle_center_x = task.estimation.circle_fit->center_x;
-    o.circle_center_y = task.estimation.circle_fit->center_y;
-    o.circle_radius = task.estimation.circle_fit->radius;
-  }
-  return o;
-}
-
 int run(const Options& opt) {
   std::vector<std::filesystem::path> dirs(opt.plugin_dirs.begin(), opt.plugin_dirs.end());
   const Registry registry(dirs);
@@ -62,21 +44,37 @@ int run(const Options& opt) {
 
   std::vector<Trajectory> inputs;
   for (const auto& f : opt.inputs) inputs.push_back(io::read_pose_file(f));
-  if (!opt.use_labels) {
-    std::cerr << "contactid-estimate: automatic segmentation is not available in this version; "
-                 "run with --use-labels on logs that have a 'label' column\n";
-    return app::kNotImplemented;
-  }
   std::vector<std::vector<PoseMatrix>> poses;
   for (const auto& t : inputs) poses.push_back(to_matrices(t));
-  const EstimationResult result =
-      estimate_segments(states, poses, segments_from_labels(inputs), estimation_options(task));
+  const EstimationOptions options = estimation_options(task);
 
-  const app::RunInfo info{opt.task, opt.inputs, "labels"};
+  EstimationResult result;
+  nlohmann::json extra;
+  std::optional<SegmentationOutcome> outcome;
+  std::optional<Agreement> agreement;
+  std::set<std::string> contacts;
+  if (opt.use_labels) {
+    result = estimate_segments(states, poses, segments_from_labels(inputs), options);
+  } else {
+    const SegmentationSetup setup = segmentation_setup(task, states, options);
+    contacts = app::contact_states(setup);
+    outcome = segment_and_estimate(setup, poses);
+    result = outcome->estimate;
+    if (std::all_of(inputs.begin(), inputs.end(),
+                    [](const Trajectory& t) { return t.has_labels(); })) {
+      std::vector<std::vector<std::string>> labels;
+      for (const auto& t : inputs) labels.push_back(t.labels);
+      agreement = compare_segmentations(outcome->states, labels);
+    }
+    extra = app::segmentation_json(*outcome, setup.method, poses, agreement, contacts,
+                                   task.segmentation.window);
+  }
+
+  const app::RunInfo info{opt.task, opt.inputs, opt.use_labels ? "labels" : "automatic"};
   {
     std::ofstream out(opt.output);
     if (!out) throw InputError(opt.output, 0, "cannot write the result file");
-    out << app::result_json(result, inputs, info);
+    out << app::result_json(result, inputs, info, extra);
   }
   if (!opt.segmentation.empty()) {
     std::ofstream out(opt.segmentation);
@@ -88,6 +86,7 @@ int run(const Options& opt) {
   std::optional<std::map<std::string, double>> truth;
   if (!opt.truth.empty()) truth = app::read_truth(opt.truth);
   app::print_summary(std::cout, result, order, truth);
+  if (outcome) app::print_segmentation_summary(std::cout, *outcome, agreement, contacts);
   std::cout << "wrote " << opt.output
             << (opt.segmentation.empty() ? "" : " and " + opt.segmentation) << '\n';
   if (result.parameters.empty()) {
@@ -116,7 +115,8 @@ int main(int argc, char** argv) {
       "plugins", po::value(&opt.plugin_dirs)->composing(),
       "extra plugin folder, searched before CONTACTID_PLUGIN_PATH and the installed plugins")(
       "use-labels", po::bool_switch(&opt.use_labels),
-      "segment by the input's label column instead of automatically")(
+      "segment by the input's label column instead of automatically (without it, the\n"
+      "segmentation is automatic and, when every input has a label column, compared with it)")(
       "truth", po::value(&opt.truth), "truth JSON to print beside the estimates")(
       "list-plugins", po::bool_switch(&opt.list_plugins),
       "list the plugins found, from where, and those refused, then exit")(

@@ -57,7 +57,7 @@ json solution_json(const StateEstimate& s) {
 }  // namespace
 
 std::string result_json(const EstimationResult& r, const std::vector<Trajectory>& inputs,
-                        const RunInfo& info) {
+                        const RunInfo& info, const json& extra) {
   json j;
   json params = json::object();
   for (const auto& [name, p] : r.parameters)
@@ -126,6 +126,8 @@ std::string result_json(const EstimationResult& r, const std::vector<Trajectory>
   for (std::size_t k = 0; k < inputs.size(); ++k)
     in.push_back({{"file", info.inputs.at(k)}, {"samples", inputs[k].size()}});
   j["run"] = {{"task", info.task_file}, {"inputs", in}, {"segmentation", info.segmentation_source}};
+  if (extra.is_object())
+    for (const auto& [key, value] : extra.items()) j[key] = value;
   return j.dump(2) + "\n";
 }
 

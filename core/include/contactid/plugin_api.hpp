@@ -44,6 +44,9 @@
 //
 // With the motion constraint "fixed_in_object" (u, v constant, x, y free),
 // the core finds one row per sample: a31 u + a32 v + a33 L + a34 = h.
+//
+// How to build, load and test a plugin, and the ABI rules in full (what a
+// plugin may rely on, when kPluginAbiVersion changes): docs/writing-a-plugin.md.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,7 +56,14 @@
 
 namespace contactid {
 
-/// Bumped whenever any type below changes layout or meaning.
+/// Bumped whenever any type below changes layout or meaning: a field of a
+/// struct added, removed or reordered, an enumerator's value, a virtual
+/// function of ContactModel or MotionConstraint added, removed, reordered or
+/// re-typed, the export macros, or a documented convention (frames, buffer
+/// layouts and zeroing, what false or NaN means). Not for comments, nor for
+/// new inline helpers in plugin_sdk.hpp, nor for anything inside the core.
+/// There is no compatibility across versions: a bump means rebuilding every
+/// plugin.
 inline constexpr std::uint32_t kPluginAbiVersion = 1;
 
 /// Identifies the build a plugin was compiled against. Layout frozen forever.
@@ -64,6 +74,8 @@ struct AbiTag {
   std::uint32_t compiler_abi;     ///< __GXX_ABI_VERSION (0 where unknown)
 };
 
+/// The tag of the code being compiled: the plugin's own when used in a plugin
+/// (the export macros store it in the entry), the registry's in the core.
 constexpr AbiTag current_abi_tag() {
   return AbiTag{kPluginAbiVersion,
                 EIGEN_WORLD_VERSION * 10000u + EIGEN_MAJOR_VERSION * 100u + EIGEN_MINOR_VERSION,
@@ -76,11 +88,13 @@ constexpr AbiTag current_abi_tag() {
   };
 }
 
+/// All four fields equal: the only condition under which a plugin is loaded.
 constexpr bool operator==(const AbiTag& a, const AbiTag& b) {
   return a.abi_version == b.abi_version && a.eigen_version == b.eigen_version &&
          a.max_align_bytes == b.max_align_bytes && a.compiler_abi == b.compiler_abi;
 }
 
+/// What a plugin provides; PluginEntry has the matching factory set.
 enum class PluginKind : std::uint32_t { contact_model = 1, motion_constraint = 2 };
 
 /// Which body a contact coordinate lives on: the held object (expressed in G)
@@ -93,19 +107,30 @@ enum class Side : std::uint32_t { object = 0, environment = 1 };
 /// these terms so that they apply to any contact model.
 enum class CoordinateKind : std::uint32_t { tangential = 0, axial = 1 };
 
+/// One contact coordinate z_j of a contact model. Motion constraints see only
+/// side and kind; the name identifies it in results ("<contact>.<name>") and,
+/// for "x" and "y" on the environment side, marks the point of point_label.
 struct CoordinateInfo {
-  const char* name;
+  const char* name;  ///< unique within the model; static storage duration
   Side side;
   CoordinateKind kind;
 };
 
-/// Static description, readable before any object is built.
+/// Static description, readable before any object is built. Every pointer
+/// (strings and arrays) must stay valid while the library is loaded (static
+/// storage duration); an array may be null only when its count is 0. A motion
+/// constraint has no parameters, coordinates or derived quantities.
 struct PluginDescriptor {
+  /// Name in task files and --list-plugins; unique among the loaded plugins.
   const char* name;
   PluginKind kind;
   const char* description;  ///< one line
+  /// Names of the parameters theta, in the order of the columns of B_g and
+  /// B_w; shared by name with the other models of a task, and each must be
+  /// declared in the task's parameters.
   const char* const* parameters;
   std::uint32_t parameter_count;
+  /// The contact coordinates z_j, in the order of the columns G_j.
   const CoordinateInfo* coordinates;
   std::uint32_t coordinate_count;
   /// Quantities computed from parameters and window-constant coordinates
@@ -120,10 +145,11 @@ struct PluginDescriptor {
 };
 
 /// One tool pose. rotation is R row-major (a11 a12 a13 a21 ...), position p.
+/// Owned by the caller and valid only during the call it is passed to.
 struct PoseView {
-  double t;
-  const double* rotation;
-  const double* position;
+  double t;                ///< seconds
+  const double* rotation;  ///< 9: R of T_WG, row-major, so rotation[6..8] = W's z seen from G
+  const double* position;  ///< 3: p of T_WG, metres
 };
 
 /// Caller-owned buffers for ContactModel::describe; P = parameter_count,
@@ -137,9 +163,16 @@ struct ContactPointAffine {
   double* coordinate_columns;  ///< 3 x K: G_j, in the frame of coordinate j's side
 };
 
+/// A contact model (see the top of this file). Objects are made by the
+/// plugin's factory and destroyed by the host through the virtual destructor,
+/// while the library stays loaded. The core may call describe() and derive()
+/// any number of times, for any pose, in any order: keep no state between
+/// calls, and let no exception escape (return false instead).
 class ContactModel {
  public:
   virtual ~ContactModel();
+  /// The same descriptor as the entry's (the export macros use
+  /// static_descriptor() for both).
   virtual const PluginDescriptor& descriptor() const = 0;
 
   /// Fills `out` for this pose. Returns false where the model is undefined
@@ -154,25 +187,33 @@ class ContactModel {
                       std::span<double> values, std::span<double> jacobian) const;
 };
 
+/// A motion constraint (an anticipated motion, paper section 3.1): which
+/// contact coordinates of any contact model are window constants. Lifetime
+/// and calling rules as for ContactModel.
 class MotionConstraint {
  public:
   virtual ~MotionConstraint();
+  /// The same descriptor as the entry's.
   virtual const PluginDescriptor& descriptor() const = 0;
 
   /// window_constant[j] = 1 when coordinate j keeps its value over a window
-  /// under this anticipated motion, 0 when it varies freely.
+  /// under this anticipated motion, 0 when it varies freely. Decide from side
+  /// and kind, not names, so that the rule applies to every contact model.
+  /// window_constant arrives zeroed, one entry per coordinate.
   virtual void classify(std::span<const CoordinateInfo> coordinates,
                         std::span<std::uint8_t> window_constant) const = 0;
 };
 
 /// What the exported function returns. `abi` must stay the first member.
 struct PluginEntry {
-  AbiTag abi;
-  const PluginDescriptor* descriptor;
+  AbiTag abi;                                       ///< current_abi_tag() of the plugin's build
+  const PluginDescriptor* descriptor;               ///< static, never null
   ContactModel* (*create_contact_model)();          ///< set for contact models
   MotionConstraint* (*create_motion_constraint)();  ///< set for motion constraints
 };
 
+/// The type of the exported alias contactid_plugin_entry: returns a pointer
+/// to a static PluginEntry; the registry calls it once per load.
 using PluginEntryFunction = const PluginEntry*();
 
 }  // namespace contactid

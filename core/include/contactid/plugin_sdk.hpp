@@ -8,17 +8,27 @@
 
 namespace contactid::sdk {
 
+/// The layout of PoseView::rotation.
 using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
+/// R of the pose, as an Eigen matrix (a view: valid while `pose` is).
 inline Eigen::Map<const RowMajor3> rotation(const PoseView& pose) {
   return Eigen::Map<const RowMajor3>(pose.rotation);
 }
+/// p of the pose, as an Eigen vector (a view: valid while `pose` is).
 inline Eigen::Map<const Eigen::Vector3d> position(const PoseView& pose) {
   return Eigen::Map<const Eigen::Vector3d>(pose.position);
 }
 
 /// Writable views of a ContactPointAffine for a model with P parameters and
-/// K coordinates.
+/// K coordinates, e.g. in describe():
+///
+///   sdk::AffineViews v(out, 3, 2);
+///   v.object_parameters.col(1) = Eigen::Vector3d::UnitZ();  // q_g += theta_1 e_z
+///   v.coordinate_columns.col(0) = Eigen::Vector3d::UnitX(); // q += z_0 e_x
+///
+/// Pass the descriptor's counts: the views do not check them. The buffers
+/// arrive zeroed, so only non-zero entries need writing.
 struct AffineViews {
   Eigen::Map<Eigen::Vector3d> object_offset;
   Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>> object_parameters;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <set>
+#include <tuple>
 
 #include "contactid/errors.hpp"
 #include "contactid/fit/circle_fit.hpp"
@@ -94,6 +95,16 @@ ParameterEstimate combine(const std::vector<DerivedRow>& rows, const Eigen::Matr
   return {w.dot(v) / denom, std::sqrt(1.0 / denom), source};
 }
 
+// The bound `value` of parameter `name` violates, or nullopt.
+std::optional<std::string> implausible(const EstimationOptions& options, const std::string& name,
+                                       double value) {
+  const auto it = options.bounds.find(name);
+  if (it == options.bounds.end() || (value >= it->second.first && value <= it->second.second))
+    return std::nullopt;
+  return name + " = " + std::to_string(value) + " outside its plausible range [" +
+         std::to_string(it->second.first) + ", " + std::to_string(it->second.second) + "]";
+}
+
 void offer(EstimationResult& result, const std::string& name, const ParameterEstimate& p) {
   if (!std::isfinite(p.value) || !std::isfinite(p.std)) return;
   auto it = result.parameters.find(name);
@@ -143,6 +154,12 @@ StateEstimate first_pass(const Context& ctx, const StateModel& state, Estimation
   if (est.solution.identifiable) {
     const auto globals = state.global_parameters();
     for (std::size_t g = 0; g < globals.size(); ++g)
+      if (auto why =
+              implausible(options, globals[g], est.solution.x(static_cast<Eigen::Index>(g)))) {
+        result.notes.push_back("state " + state.name + " gives no parameter: " + *why);
+        return est;
+      }
+    for (std::size_t g = 0; g < globals.size(); ++g)
       offer(result, globals[g],
             {est.solution.x(static_cast<Eigen::Index>(g)), est.solution.std_of(g), state.name});
   }
@@ -154,6 +171,26 @@ StateEstimate first_pass(const Context& ctx, const StateModel& state, Estimation
 Eigen::MatrixXd fixed_covariance(const std::vector<std::string>& names,
                                  const EstimationResult& result) {
   const auto k = static_cast<Eigen::Index>(names.size());
+  // The solution a value was taken from: its covariance holds the value's
+  // correlation with the other unknowns of that solution, including, for a
+  // second pass, the values it held fixed (propagated cross terms).
+  auto origin = [&](const ParameterEstimate& p) -> const Solution* {
+    for (const auto& st : result.states)
+      if (st.state == p.source) {
+        const Solution& sol = p.pass == 2 ? st.solution : st.first_pass;
+        return sol.identifiable ? &sol : nullptr;
+      }
+    return nullptr;
+  };
+  auto same_origin = [](const ParameterEstimate& a, const ParameterEstimate& b) {
+    return a.source == b.source && a.pass == b.pass;
+  };
+  auto fixed_in = [&](const ParameterEstimate& p, const std::string& name) {
+    for (const auto& st : result.states)
+      if (st.state == p.source && p.pass == 2)
+        return std::find(st.fixed.begin(), st.fixed.end(), name) != st.fixed.end();
+    return false;
+  };
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(k, k);
   for (Eigen::Index a = 0; a < k; ++a)
     for (Eigen::Index b = 0; b < k; ++b) {
@@ -161,12 +198,16 @@ Eigen::MatrixXd fixed_covariance(const std::vector<std::string>& names,
       const auto& pb = result.parameters.at(names[b]);
       if (a == b) {
         C(a, a) = pa.std * pa.std;
-      } else if (pa.source == pb.source) {
-        for (const auto& st : result.states)
-          if (st.state == pa.source && st.first_pass.identifiable) {
-            const int ia = st.first_pass.index_of(names[a]), ib = st.first_pass.index_of(names[b]);
-            if (ia >= 0 && ib >= 0) C(a, b) = st.first_pass.covariance(ia, ib);
-          }
+        continue;
+      }
+      for (const auto& [p, q, other] : {std::tuple{&pa, &pb, names[b]}, {&pb, &pa, names[a]}}) {
+        const Solution* sol = origin(*p);
+        if (!sol || !(same_origin(*p, *q) || fixed_in(*p, other))) continue;
+        const int ia = sol->index_of(p == &pa ? names[a] : names[b]), ib = sol->index_of(other);
+        if (ia >= 0 && ib >= 0) {
+          C(a, b) = sol->covariance(ia, ib);
+          break;
+        }
       }
     }
   return C;
@@ -273,6 +314,32 @@ ConditionalModel conditional_model(const StateModel& state, const std::vector<Se
   return out;
 }
 
+// Offers every global parameter a state re-estimated in pass 2 (free there,
+// with its propagated std) where that std beats the current one. True when
+// a value changed.
+bool adopt_second_pass(const std::vector<StateModel>& states, const std::vector<std::size_t>& index,
+                       EstimationResult& result, const EstimationOptions& options) {
+  bool changed = false;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    if (index[k] == SIZE_MAX) continue;
+    const StateEstimate& est = result.states[index[k]];
+    if (est.fixed.empty() || !est.solution.identifiable) continue;
+    for (const auto& name : states[k].global_parameters()) {
+      if (std::find(est.fixed.begin(), est.fixed.end(), name) != est.fixed.end()) continue;
+      const int j = est.solution.index_of(name);
+      if (j < 0) continue;
+      const ParameterEstimate p{est.solution.x(j), est.solution.std_of(static_cast<std::size_t>(j)),
+                                states[k].name, 2};
+      if (implausible(options, name, p.value) || !std::isfinite(p.std)) continue;
+      auto it = result.parameters.find(name);
+      if (it != result.parameters.end() && !(p.std < 0.999 * it->second.std)) continue;
+      result.parameters[name] = p;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
 // Derived quantities, environment points and the diametric circle of a
 // state's final estimate.
 void finish_state(const StateModel& state, StateEstimate& est,
@@ -296,8 +363,13 @@ void finish_state(const StateModel& state, StateEstimate& est,
         est.derived.push_back({row.name, state.contacts[c].name, s, row.value, std::sqrt(var)});
         by_name[row.name].push_back(std::move(row));
       }
-  for (const auto& [name, rows] : by_name)
-    offer(result, name, combine(rows, sol.covariance, state.name));
+  for (const auto& [name, rows] : by_name) {
+    const ParameterEstimate p = combine(rows, sol.covariance, state.name);
+    if (auto why = implausible(options, name, p.value))
+      result.notes.push_back("state " + state.name + ": derived " + *why + ", not used");
+    else
+      offer(result, name, p);
+  }
 
   // Environment points with the requested label, and the diametric circle of
   // a segment that holds two of them (e.g. c23: near rim and far wall).
@@ -493,9 +565,16 @@ EstimationResult estimate_segments(const std::vector<StateModel>& states,
     index[k] = result.states.size();
     result.states.push_back(std::move(est));
   }
-  for (std::size_t k = 0; k < states.size(); ++k)
-    if (index[k] != SIZE_MAX)
-      second_pass(states[k], result.states[index[k]], parts[k], result, options);
+  // Pass 2, repeated while it improves a parameter: a state re-estimated
+  // with the others' values fixed can determine its own parameters better
+  // than its first pass did (c1 pins L once h is fixed from c2), and those
+  // better values then serve the states that take them.
+  for (int round = 0; round < 3; ++round) {
+    for (std::size_t k = 0; k < states.size(); ++k)
+      if (index[k] != SIZE_MAX)
+        second_pass(states[k], result.states[index[k]], parts[k], result, options);
+    if (!adopt_second_pass(states, index, result, options)) break;
+  }
   for (std::size_t k = 0; k < states.size(); ++k)
     if (index[k] != SIZE_MAX)
       finish_state(states[k], result.states[index[k]], parts[k], result, options, diametric);

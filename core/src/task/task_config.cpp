@@ -35,6 +35,10 @@ std::string_view to_string(WindowAlignment alignment) {
   return "centered";
 }
 
+std::string_view to_string(SegmentationMethod method) {
+  return method == SegmentationMethod::paper ? "paper" : "likelihood";
+}
+
 std::size_t TaskConfig::line_of(std::string_view key_path) const {
   const auto it = lines.find(key_path);
   return it == lines.end() ? 0 : it->second;

@@ -7,8 +7,9 @@ namespace contactid::task_detail {
 namespace {
 
 const std::vector<std::string> kSections = {
-    "task",          "description",   "plugins",     "parameters",   "contacts",     "states",
-    "initial_state", "default_state", "transitions", "incompatible", "segmentation", "estimation"};
+    "task",         "description",   "plugins",       "parameters",  "contacts",
+    "states",       "initial_state", "default_state", "transitions", "incompatible",
+    "segmentation", "estimation",    "noise"};
 const std::vector<std::string> kRequired = {"task", "contacts", "states", "transitions",
                                             "initial_state"};
 
@@ -159,6 +160,8 @@ ReadStatus read_task_sections(Context& ctx, const YAML::Node& root, TaskConfig& 
       read_segmentation(ctx, e, config.segmentation);
     } else if (e.key == "estimation") {
       read_estimation(ctx, e, config.estimation);
+    } else if (e.key == "noise") {
+      read_noise(ctx, e, config.noise);
     }
     const bool mapping =
         e.key == "parameters" || e.key == "contacts" || e.key == "states" || e.key == "transitions";

@@ -10,6 +10,8 @@ namespace {
 
 const std::vector<std::string> kFitMethods = {"ls", "tls", "iv"};
 // Same order as the enumerators, so an index converts directly.
+const std::vector<std::string> kSegmentationMethods = {"likelihood", "paper"};
+// Same order as the enumerators, so an index converts directly.
 const std::vector<std::string> kAlignments = {"centered", "trailing", "leading"};
 
 std::optional<std::size_t> read_count(Context& ctx, const Entry& e, long long minimum,
@@ -65,11 +67,54 @@ void read_circle_fit(Context& ctx, const Entry& section, EstimationSettings& out
 
 }  // namespace
 
+void read_noise(Context& ctx, const Entry& section, std::optional<NoiseSettings>& out) {
+  static const std::vector<std::string> keys = {"position_std", "orientation_std"};
+  if (!section.value.IsMap()) {
+    ctx.problems.error(section.line, section.path, "expected a mapping with " + join_names(keys));
+    return;
+  }
+  NoiseSettings noise;
+  for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
+    const auto v = read_ranged(
+        ctx, e, [](double x) { return x > 0.0; }, "must be positive");
+    if (!v) continue;
+    if (e.key == "position_std") noise.position_std = *v;
+    if (e.key == "orientation_std") noise.orientation_std = *v;
+  }
+  bool complete = true;
+  for (const std::string& key : keys)
+    if (!section.value[key]) {
+      ctx.problems.error(section.line, section.path, "missing '" + key + "'");
+      complete = false;
+    }
+  if (complete && noise.position_std > 0.0 && noise.orientation_std > 0.0) out = noise;
+}
+
 void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings& out) {
   static const std::vector<std::string> keys = {
-      "window", "alignment", "r2_threshold", "condition_limit", "estimator", "min_segment_samples"};
+      "method",          "window",       "alignment",           "r2_threshold",
+      "condition_limit", "estimator",    "min_segment_samples", "switch_penalty",
+      "outlier_scale",   "residual_cap", "max_iterations"};
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
-    if (e.key == "window") {
+    if (e.key == "method") {
+      if (auto i = read_choice(ctx, e.value, e.line, e.path, kSegmentationMethods))
+        out.method = static_cast<SegmentationMethod>(*i);
+    } else if (e.key == "switch_penalty") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
+        out.switch_penalty = *v;
+    } else if (e.key == "outlier_scale") {
+      // kappa <= 1 would make an unexplained residual likelier than a fitting one.
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 1.0; }, "must be greater than 1"))
+        out.outlier_scale = *v;
+    } else if (e.key == "residual_cap") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 0.0; }, "must be positive"))
+        out.residual_cap = *v;
+    } else if (e.key == "max_iterations") {
+      if (auto n = read_count(ctx, e, 1, "must be at least 1")) out.max_iterations = *n;
+    } else if (e.key == "window") {
       // One sample cannot be fitted and leaves no residual to judge.
       if (auto n = read_count(ctx, e, 2, "a window needs at least 2 samples")) out.window = *n;
     } else if (e.key == "alignment") {

@@ -24,6 +24,11 @@ struct EstimationOptions {
   std::string point_label = "rim";
   /// Names the circle-fit results are stored under; empty = no circle fit.
   std::string circle_center_x, circle_center_y, circle_radius;
+  /// Plausibility limits [min, max] by parameter name: a state whose first
+  /// pass puts a parameter outside them gives no parameter at all (it is
+  /// evidently not the contact it claims), and a derived value outside them
+  /// is not used; each case is a note.
+  std::map<std::string, std::pair<double, double>> bounds;
 };
 
 /// A quantity computed from a state's unknowns by its contact model (e.g.
@@ -77,6 +82,7 @@ struct ParameterEstimate {
   double value = 0.0;
   double std = 0.0;
   std::string source;  ///< the state (or "circle_fit") it was taken from
+  int pass = 1;        ///< 1: the source's first pass; 2: its second pass
 };
 
 struct CircleEstimate {

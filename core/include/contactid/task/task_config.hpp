@@ -39,8 +39,14 @@ enum class FitMethod { ls, tls, iv };
 /// Where a moving window sits relative to the sample it labels.
 enum class WindowAlignment { centered, trailing, leading };
 
+/// likelihood: noise-normalised residuals with estimation in the loop (the
+/// default, docs/segmentation.md); paper: the R^2 and condition-number
+/// acceptance test of Debus, Dupont & Howe, section 3.3.
+enum class SegmentationMethod { likelihood, paper };
+
 std::string_view to_string(FitMethod method);
 std::string_view to_string(WindowAlignment alignment);
+std::string_view to_string(SegmentationMethod method);
 
 /// One global property, e.g. peg_radius. Bounds are plausibility limits.
 struct ParameterSpec {
@@ -72,14 +78,26 @@ struct IncompatiblePair {
   std::size_t line = 0;
 };
 
-/// Defaults are the paper's (Debus, Dupont & Howe, section 4.5).
+/// Window and acceptance defaults are the paper's (Debus, Dupont & Howe,
+/// section 4.5); the likelihood method's are explained in docs/segmentation.md.
 struct SegmentationSettings {
+  SegmentationMethod method = SegmentationMethod::likelihood;
   std::size_t window = 30;  ///< samples per moving window, > 1
   WindowAlignment alignment = WindowAlignment::centered;
-  double r2_threshold = 0.99;      ///< accept a model when R^2 >= this; in (0, 1]
-  double condition_limit = 1.0e4;  ///< ... and its column-scaled condition number <= this
-  FitMethod estimator = FitMethod::tls;
-  std::size_t min_segment_samples = 10;  ///< shorter segments are not kept, >= 1
+  double r2_threshold = 0.99;      ///< paper: accept a model when R^2 >= this; in (0, 1]
+  double condition_limit = 1.0e4;  ///< paper: ... and its column-scaled condition number <= this
+  FitMethod estimator = FitMethod::tls;  ///< paper: the window fit
+  std::size_t min_segment_samples = 10;  ///< no run of a state is shorter, >= 1
+  double switch_penalty = 10.0;          ///< log-likelihood cost of a change of state, >= 0
+  double outlier_scale = 10.0;           ///< spread of unexplained residuals in noise stds, > 1
+  double residual_cap = 25.0;            ///< cap on a row's squared normalised residual, > 0
+  std::size_t max_iterations = 10;       ///< segmentation-estimation rounds, >= 1
+};
+
+/// The pose noise, when known (otherwise it is estimated from the data).
+struct NoiseSettings {
+  double position_std = 0.0;     ///< m, > 0
+  double orientation_std = 0.0;  ///< rad, > 0
 };
 
 /// A circle fit through the environment points of the contacts whose model
@@ -113,6 +131,7 @@ struct TaskConfig {
   std::vector<IncompatiblePair> incompatible;
   SegmentationSettings segmentation;
   EstimationSettings estimation;
+  std::optional<NoiseSettings> noise;
 
   /// 1-based line of every key and list item read, by key path: "task",
   /// "plugins[2]", "contacts.c1.model", "states.c23[1]", "transitions.c2",

@@ -5,6 +5,7 @@
 
 #include <iosfwd>
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,8 +24,9 @@ struct RunInfo {
 /// RESULT.json text: parameters {value, std, source}, segments, rim_points,
 /// circle_fit, plus states (every state's unknowns, R^2, condition number),
 /// windows (per-window estimates), notes and run information.
+/// `extra` (an object, or null) adds keys, e.g. the automatic segmentation's.
 std::string result_json(const EstimationResult& result, const std::vector<Trajectory>& inputs,
-                        const RunInfo& info);
+                        const RunInfo& info, const nlohmann::json& extra);
 
 /// SEG.csv: header t,state (with an input column when there are several
 /// inputs), one row per sample of every input in order.

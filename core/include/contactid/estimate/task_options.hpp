@@ -1,0 +1,16 @@
+// The estimation options a task config asks for (one place, so that the
+// estimator app and the tests run the same settings).
+#pragma once
+
+#include "contactid/estimate/labelled_estimation.hpp"
+#include "contactid/task/task_config.hpp"
+
+namespace contactid {
+
+Estimator to_estimator(FitMethod method);
+
+/// Whole-interval solves from `estimation:`, per-window solves and window
+/// length from `segmentation:`, the circle fit, and the parameters' bounds.
+EstimationOptions estimation_options(const TaskConfig& task);
+
+}  // namespace contactid

@@ -1,0 +1,64 @@
+// Automatic segmentation with estimation in the loop (paper section 3.3 and
+// 4.4, and the loop of DESIGN.md section 4):
+//   1. every contact state is scored per sample from moving windows in which
+//      all its unknowns are fitted (state_scores.hpp), and the task network
+//      decodes the state sequence (state_decoder.hpp);
+//   2. the two-pass estimate on that segmentation gives the global
+//      parameters (estimate_segments);
+//   3. every state is scored again with its global parameters fixed at those
+//      values (only window constants fitted: the exact contact conditions
+//      then separate the states by orders of magnitude) and decoded again;
+//   2-3 repeat until the segmentation stops changing or max_iterations.
+// With method = paper only step 1 runs, with the paper's acceptance test.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "contactid/estimate/labelled_estimation.hpp"
+#include "contactid/segment/state_decoder.hpp"
+#include "contactid/segment/state_scores.hpp"
+#include "contactid/task/task_config.hpp"
+
+namespace contactid {
+
+struct SegmentationSetup {
+  std::vector<StateModel> states;  ///< every state of the network; free ones have no contacts
+  DecoderNetwork network;          ///< the same states, in the same order
+  ScoreSettings scores;
+  SegmentationMethod method = SegmentationMethod::likelihood;
+  std::size_t max_iterations = 10;
+  std::optional<PoseNoise> noise;  ///< configured; estimated from the data when absent
+  EstimationOptions estimation;    ///< for the estimates inside the loop and the final one
+};
+
+/// The setup a task config asks for, with its bound states.
+SegmentationSetup segmentation_setup(const TaskConfig& task, std::vector<StateModel> states,
+                                     EstimationOptions estimation);
+
+struct SegmentationIteration {
+  std::size_t changed_samples = 0;  ///< against the previous iteration (all samples for the first)
+  /// Per state, the global parameters held fixed while scoring.
+  std::map<std::string, std::map<std::string, double>> fixed;
+};
+
+struct SegmentationOutcome {
+  std::vector<std::vector<std::string>> states;  ///< per input, per sample
+  std::vector<Segment> segments;
+  /// Per input, per contact state: the final scoring's aligned windows.
+  std::vector<std::map<std::string, WindowDiagnostics>> windows;
+  std::vector<SegmentationIteration> iterations;
+  bool converged = false;
+  PoseNoise noise;
+  bool noise_estimated = false;
+  EstimationResult estimate;  ///< two-pass estimate on the final segmentation
+};
+
+/// Throws NotIdentifiable when the noise must be estimated and the inputs
+/// are too short for it.
+SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
+                                         const std::vector<std::vector<PoseMatrix>>& poses);
+
+}  // namespace contactid

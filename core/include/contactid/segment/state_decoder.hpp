@@ -1,0 +1,34 @@
+// The task network's decision among the contact states (DESIGN.md section 4):
+// the most likely state sequence given per-sample scores, the allowed
+// transitions and a minimum segment duration (Viterbi over the network, each
+// state expanded into a chain of min_duration sub-states so that the minimum
+// is exact rather than a post-filter).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace contactid {
+
+struct DecoderNetwork {
+  std::vector<std::string> states;
+  /// allowed[from][to]: a change from state `from` to state `to` may happen.
+  std::vector<std::vector<unsigned char>> allowed;
+  std::size_t initial = 0;       ///< the state a trial starts in
+  std::size_t min_duration = 1;  ///< samples per run, >= 1
+  double switch_cost = 10.0;     ///< subtracted per change of state (a dwell-time prior)
+  double initial_cost = 10.0;    ///< subtracted when a trial starts elsewhere than `initial`
+};
+
+/// Maximises sum_i scores(i, s_i) - switch_cost * (number of changes) -
+/// initial_cost * [s_0 != initial] over the sequences whose changes are all
+/// allowed and whose runs all last at least min_duration samples (an input
+/// shorter than that is one run). Ties go to staying, then to the lower
+/// state index. Scores that are NaN count as -infinity. Returns one state
+/// index per sample; empty for no samples.
+std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
+                                       const DecoderNetwork& network);
+
+}  // namespace contactid

@@ -1,0 +1,41 @@
+// A state's constraint rows along a whole run of samples, built once, so that
+// every moving window is a contiguous block of them; and the covariance the
+// pose noise gives a sample's residual rows.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "contactid/closure/state_system.hpp"
+#include "contactid/segment/pose_noise.hpp"
+
+namespace contactid {
+
+struct StateRows {
+  std::vector<std::string> unknowns;  ///< one segment's layout: globals, then locals
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  std::vector<int> row_kind;
+  /// Rows of sample i are [offset[i], offset[i + 1]); size samples + 1.
+  std::vector<Eigen::Index> offset;
+
+  std::size_t samples() const { return offset.empty() ? 0 : offset.size() - 1; }
+  Eigen::Index rows_of(std::size_t i) const { return offset[i + 1] - offset[i]; }
+};
+
+/// The rows of `state` at every pose, as one segment (window constants shared).
+StateRows state_rows(const StateModel& state, std::span<const PoseMatrix> poses);
+
+/// Covariance of the residual rows b - A y of `state` at `pose`, to first
+/// order in the pose noise: J diag(sp^2 I3, so^2 I3) J^T with J the
+/// derivative of the rows in the position and in a world-frame rotation
+/// vector, by forward differences (any plugin, no derivatives needed from it).
+/// Empty when the number of rows changes under the perturbation (the model
+/// is undefined nearby) or differs from `rows`.
+Eigen::MatrixXd residual_covariance(const StateModel& state, const PoseMatrix& pose,
+                                    const Eigen::VectorXd& y, const PoseNoise& noise,
+                                    Eigen::Index rows);
+
+}  // namespace contactid

@@ -1,0 +1,75 @@
+// Per-sample evidence for one contact state along one input, from moving
+// windows (DESIGN.md section 4). Two ways, selected in the task config:
+//
+// * likelihood (default): the state's rows are whitened by the covariance the
+//   pose noise gives them, every window of `window` samples is fitted for the
+//   unknowns that are not fixed (the window constants, and the global
+//   parameters until they are known), and each sample is scored with its own
+//   whitened residual e under the window that contains it and fits best
+//   (smallest chi^2 per degree of freedom): a sample is judged by the most
+//   favourable local explanation, so segment ends stay sharp. The score is
+//   the log-likelihood ratio of "in contact" (e ~ N(0, 1)) against
+//   "unexplained" (e ~ N(0, kappa^2)), summed over the sample's rows:
+//       sum_r [ log kappa - (1 - 1/kappa^2) min(e_r^2 m / (m - k), cap) / 2 ],
+//   with m rows and k fitted unknowns in the window (the factor undoes the fit's
+//   shrinking of the residuals) and e^2 capped so that a single outlier cannot
+//   outweigh a segment. The free state scores 0.
+// * paper: the mixed LS-TLS (or LS) fit of the window aligned on the sample;
+//   the state is accepted when R^2 >= r2_threshold and the column-scaled
+//   condition number <= condition_limit (Debus, Dupont & Howe, section 3.3),
+//   scoring +log kappa per row when accepted and -log kappa per row when not.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "contactid/closure/state_system.hpp"
+#include "contactid/segment/pose_noise.hpp"
+#include "contactid/task/task_config.hpp"
+
+namespace contactid {
+
+struct ScoreSettings {
+  std::size_t window = 30;
+  WindowAlignment alignment = WindowAlignment::centered;
+  double outlier_scale = 10.0;  ///< kappa: spread of unexplained residuals, in noise stds
+  double residual_cap = 25.0;   ///< cap on e^2 per row
+  // paper method
+  double r2_threshold = 0.99;
+  double condition_limit = 1e4;
+  FitMethod estimator = FitMethod::tls;
+};
+
+/// The window aligned on each sample, as the paper reads it.
+struct WindowDiagnostics {
+  std::vector<double> r2;            ///< centred per row kind
+  std::vector<double> condition;     ///< column-scaled
+  std::vector<double> residual_std;  ///< likelihood: sqrt(chi^2 / dof), ~1 when the model holds;
+                                     ///< paper: rms of the unweighted residual, m
+  std::vector<unsigned char>
+      accepted;  ///< paper: the acceptance test; likelihood: chi^2 test at 99.9%
+};
+
+struct StateScores {
+  std::vector<double> score;  ///< per sample, log-likelihood ratio (see above)
+  WindowDiagnostics windows;
+};
+
+/// Likelihood scores. Unknowns named in `fixed` take those values; the rest
+/// are fitted per window.
+StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatrix> poses,
+                              const std::map<std::string, double>& fixed, const PoseNoise& noise,
+                              const ScoreSettings& settings);
+
+/// The paper's acceptance test per aligned window.
+StateScores paper_scores(const StateModel& state, std::span<const PoseMatrix> poses,
+                         const ScoreSettings& settings);
+
+/// First sample of the window aligned on sample i, for n samples (window <= n).
+std::size_t aligned_window_start(std::size_t i, std::size_t n, std::size_t window,
+                                 WindowAlignment alignment);
+
+}  // namespace contactid

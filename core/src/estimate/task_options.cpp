@@ -1,0 +1,31 @@
+#include "contactid/estimate/task_options.hpp"
+
+#include <limits>
+
+namespace contactid {
+
+Estimator to_estimator(FitMethod m) {
+  return m == FitMethod::ls ? Estimator::ls : m == FitMethod::tls ? Estimator::tls : Estimator::iv;
+}
+
+EstimationOptions estimation_options(const TaskConfig& task) {
+  EstimationOptions o;
+  o.solve.estimator = to_estimator(task.estimation.estimator);
+  o.solve.rank_tolerance = task.estimation.rank_tolerance;
+  o.solve.max_std = task.estimation.max_std;
+  o.window_solve = o.solve;
+  o.window_solve.estimator = to_estimator(task.segmentation.estimator);
+  o.window = task.segmentation.window;
+  if (task.estimation.circle_fit) {
+    o.point_label = task.estimation.circle_fit->point_label;
+    o.circle_center_x = task.estimation.circle_fit->center_x;
+    o.circle_center_y = task.estimation.circle_fit->center_y;
+    o.circle_radius = task.estimation.circle_fit->radius;
+  }
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (const auto& p : task.parameters)
+    if (p.min || p.max) o.bounds[p.name] = {p.min.value_or(-inf), p.max.value_or(inf)};
+  return o;
+}
+
+}  // namespace contactid

@@ -1,0 +1,237 @@
+#include "contactid/segment/segmentation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "contactid/errors.hpp"
+#include "contactid/solve/solve.hpp"
+
+namespace contactid {
+namespace {
+
+// Exact synthetic data has no noise to measure; whitening by zero would
+// divide by zero, so the estimate is floored at a level far below any sensor.
+constexpr double kNoiseFloor = 1e-9;
+
+DecoderNetwork network_of(const TaskConfig& task, std::size_t min_duration, double penalty) {
+  DecoderNetwork net;
+  for (const auto& s : task.states) net.states.push_back(s.name);
+  const std::size_t S = net.states.size();
+  auto index = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(net.states.begin(), net.states.end(), name) -
+                                    net.states.begin());
+  };
+  net.allowed.assign(S, std::vector<unsigned char>(S, 0));
+  for (const auto& [from, tos] : task.transitions)
+    for (const auto& to : tos)
+      if (index(from) < S && index(to) < S) net.allowed[index(from)][index(to)] = 1;
+  net.initial = std::min(index(task.initial_state), S - 1);
+  net.min_duration = min_duration;
+  net.switch_cost = penalty;
+  // initial_state is "the state every trial starts in": a hard constraint.
+  net.initial_cost = std::numeric_limits<double>::infinity();
+  return net;
+}
+
+std::vector<Segment> runs(std::size_t input, const std::vector<PoseMatrix>& poses,
+                          const std::vector<std::string>& states) {
+  std::vector<Segment> out;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    if (out.empty() || out.back().state != states[i]) {
+      out.push_back(Segment{input, states[i], i, i, poses[i].t, poses[i].t});
+    } else {
+      out.back().last = i;
+      out.back().t_end = poses[i].t;
+    }
+  }
+  return out;
+}
+
+// The global parameters each state's scoring holds fixed: the state's own
+// final solution where it has one (pass 2 made its values consistent with
+// each other: c1 alone separates h from L poorly, so its L only fits its
+// data together with the h it was solved with), otherwise the best estimate.
+std::vector<std::map<std::string, double>> known_globals(const SegmentationSetup& setup,
+                                                         const EstimationResult& estimate) {
+  std::vector<std::map<std::string, double>> fixed(setup.states.size());
+  for (std::size_t s = 0; s < setup.states.size(); ++s) {
+    const StateModel& state = setup.states[s];
+    const StateEstimate* own = nullptr;
+    for (const auto& e : estimate.states)
+      if (e.state == state.name && e.solution.identifiable) own = &e;
+    for (const auto& name : state.global_parameters()) {
+      const int j = own ? own->solution.index_of(name) : -1;
+      if (j >= 0) {
+        fixed[s][name] = own->solution.x(j);
+        continue;
+      }
+      const auto it = estimate.parameters.find(name);
+      if (it != estimate.parameters.end() && std::isfinite(it->second.value))
+        fixed[s][name] = it->second.value;
+    }
+  }
+  return fixed;
+}
+
+// At most this many hypotheses per state (windows spread evenly over the inputs).
+constexpr std::size_t kMaxHypotheses = 40;
+
+bool plausible(const EstimationOptions& options, const std::string& name, double value) {
+  const auto it = options.bounds.find(name);
+  return std::isfinite(value) &&
+         (it == options.bounds.end() || (value >= it->second.first && value <= it->second.second));
+}
+
+// The start of the loop. Windows of 30 samples do not tell the states apart
+// while the global parameters are free (each model fits most short motions;
+// DESIGN.md section 4), but the global parameters are shared by the whole
+// log: the right ones explain every sample of their state, wrong ones a few.
+// So each window of each state proposes its global parameters (a free fit),
+// and the proposal that explains the most evidence over all inputs (sum of
+// the positive sample scores with it fixed) is the state's start.
+std::vector<std::map<std::string, double>> initial_globals(
+    const SegmentationSetup& setup, const std::vector<std::vector<PoseMatrix>>& poses,
+    const PoseNoise& noise) {
+  std::vector<std::map<std::string, double>> fixed(setup.states.size());
+  std::size_t total = 0;
+  for (const auto& p : poses) total += p.size();
+  const std::size_t W = setup.scores.window;
+  for (std::size_t s = 0; s < setup.states.size(); ++s) {
+    const StateModel& state = setup.states[s];
+    const auto globals = state.global_parameters();
+    if (state.contacts.empty() || globals.empty()) continue;
+    const std::size_t stride =
+        std::max<std::size_t>({W / 2, 1, total / std::max<std::size_t>(kMaxHypotheses, 1)});
+    double best = 0.0;
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      for (std::size_t first = 0; first + W <= poses[k].size(); first += stride) {
+        const SegmentPoses part{std::span<const PoseMatrix>(poses[k].data() + first, W), 0};
+        SolveOptions options;  // LS: a proposal, not an estimate
+        options.max_std = std::numeric_limits<double>::infinity();
+        options.max_regressor_noise_share = std::numeric_limits<double>::infinity();
+        const Solution sol = solve_system(
+            build_state_system(state, std::span<const SegmentPoses>(&part, 1)), options);
+        if (!sol.identifiable) continue;
+        std::map<std::string, double> proposal;
+        bool ok = true;
+        for (std::size_t g = 0; g < globals.size() && ok; ++g) {
+          const double v = sol.x(static_cast<Eigen::Index>(g));
+          ok = plausible(setup.estimation, globals[g], v);
+          proposal[globals[g]] = v;
+        }
+        if (!ok) continue;
+        double support = 0.0;
+        for (const auto& input : poses)
+          for (double v : likelihood_scores(state, input, proposal, noise, setup.scores).score)
+            support += std::max(v, 0.0);
+        if (support > best) {
+          best = support;
+          fixed[s] = proposal;
+        }
+      }
+    }
+  }
+  return fixed;
+}
+
+PoseNoise noise_for(const SegmentationSetup& setup,
+                    const std::vector<std::vector<PoseMatrix>>& poses, bool& estimated) {
+  estimated = !setup.noise.has_value();
+  if (setup.noise) return *setup.noise;
+  PoseNoise noise = estimate_pose_noise(poses);
+  if (noise.samples == 0)
+    throw NotIdentifiable(
+        "the pose noise cannot be estimated from inputs this short (each needs at least 9 "
+        "samples); give it in the task config under noise: {position_std, orientation_std}");
+  noise.position_std = std::max(noise.position_std, kNoiseFloor);
+  noise.orientation_std = std::max(noise.orientation_std, kNoiseFloor);
+  return noise;
+}
+
+}  // namespace
+
+SegmentationSetup segmentation_setup(const TaskConfig& task, std::vector<StateModel> states,
+                                     EstimationOptions estimation) {
+  const SegmentationSettings& s = task.segmentation;
+  SegmentationSetup setup;
+  setup.states = std::move(states);
+  setup.network = network_of(task, s.min_segment_samples, s.switch_penalty);
+  setup.scores.window = s.window;
+  setup.scores.alignment = s.alignment;
+  setup.scores.outlier_scale = s.outlier_scale;
+  setup.scores.residual_cap = s.residual_cap;
+  setup.scores.r2_threshold = s.r2_threshold;
+  setup.scores.condition_limit = s.condition_limit;
+  setup.scores.estimator = s.estimator;
+  setup.method = s.method;
+  setup.max_iterations = s.max_iterations;
+  if (task.noise) setup.noise = PoseNoise{task.noise->position_std, task.noise->orientation_std, 0};
+  setup.estimation = std::move(estimation);
+  return setup;
+}
+
+SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
+                                         const std::vector<std::vector<PoseMatrix>>& poses) {
+  SegmentationOutcome out;
+  const bool paper = setup.method == SegmentationMethod::paper;
+  if (!paper) out.noise = noise_for(setup, poses, out.noise_estimated);
+  const std::size_t S = setup.states.size();
+  EstimationOptions inner = setup.estimation;
+  inner.window = 0;  // per-window estimates only for the final report
+
+  std::vector<std::map<std::string, double>> fixed(S);
+  if (!paper) fixed = initial_globals(setup, poses, out.noise);
+  std::vector<std::vector<std::string>> previous;
+  const std::size_t rounds = paper ? 1 : std::max<std::size_t>(setup.max_iterations, 1);
+  for (std::size_t round = 0; round < rounds; ++round) {
+    std::vector<std::vector<std::string>> labels(poses.size());
+    std::vector<std::map<std::string, WindowDiagnostics>> windows(poses.size());
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const auto n = static_cast<Eigen::Index>(poses[k].size());
+      Eigen::MatrixXd scores = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(S));
+      for (std::size_t s = 0; s < S; ++s) {
+        const StateModel& state = setup.states[s];
+        if (state.contacts.empty()) continue;  // free: the reference, score 0
+        StateScores sc =
+            paper ? paper_scores(state, poses[k], setup.scores)
+                  : likelihood_scores(state, poses[k], fixed[s], out.noise, setup.scores);
+        scores.col(static_cast<Eigen::Index>(s)) =
+            Eigen::Map<const Eigen::VectorXd>(sc.score.data(), n);
+        windows[k][state.name] = std::move(sc.windows);
+      }
+      for (std::size_t s : decode_states(scores, setup.network))
+        labels[k].push_back(setup.network.states[s]);
+    }
+    SegmentationIteration it;
+    for (std::size_t s = 0; s < S; ++s)
+      if (!fixed[s].empty()) it.fixed[setup.states[s].name] = fixed[s];
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      for (std::size_t i = 0; i < labels[k].size(); ++i)
+        it.changed_samples += previous.empty() || previous[k][i] != labels[k][i];
+    out.iterations.push_back(it);
+    out.states = labels;
+    out.windows = std::move(windows);
+    if (round > 0 && it.changed_samples == 0) {
+      out.converged = true;
+      break;
+    }
+    if (paper || round + 1 == rounds) break;
+    std::vector<Segment> segments;
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      auto r = runs(k, poses[k], labels[k]);
+      segments.insert(segments.end(), r.begin(), r.end());
+    }
+    fixed = known_globals(setup, estimate_segments(setup.states, poses, segments, inner));
+    previous = std::move(labels);
+  }
+  out.converged = out.converged || paper;
+  for (std::size_t k = 0; k < out.states.size(); ++k) {
+    auto r = runs(k, poses[k], out.states[k]);
+    out.segments.insert(out.segments.end(), r.begin(), r.end());
+  }
+  out.estimate = estimate_segments(setup.states, poses, out.segments, setup.estimation);
+  return out;
+}
+
+}  // namespace contactid

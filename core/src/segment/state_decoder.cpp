@@ -1,0 +1,86 @@
+#include "contactid/segment/state_decoder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+
+namespace contactid {
+namespace {
+
+constexpr double kImpossible = -std::numeric_limits<double>::infinity();
+
+double score_of(const Eigen::MatrixXd& scores, Eigen::Index i, std::size_t s) {
+  const double v = scores(i, static_cast<Eigen::Index>(s));
+  return std::isnan(v) ? kImpossible : v;
+}
+
+}  // namespace
+
+std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
+                                       const DecoderNetwork& network) {
+  const std::size_t S = network.states.size();
+  const auto n = static_cast<std::size_t>(scores.rows());
+  if (n == 0) return {};
+  if (static_cast<std::size_t>(scores.cols()) != S || network.allowed.size() != S ||
+      network.initial >= S || S == 0 || S > std::numeric_limits<std::uint16_t>::max())
+    throw std::invalid_argument("decode_states: scores and network do not match");
+  // Chain of m sub-states per state: k = 0 entered by a change, k = m - 1 the
+  // only one that may stay or change.
+  const std::size_t m = std::clamp<std::size_t>(network.min_duration, 1, n);
+  auto at = [m](std::size_t s, std::size_t k) { return s * m + k; };
+
+  std::vector<double> value(S * m, kImpossible), next(S * m);
+  for (std::size_t s = 0; s < S; ++s)
+    value[at(s, 0)] = score_of(scores, 0, s) - (s == network.initial ? 0.0 : network.initial_cost);
+  // entered_from[i*S + s]: the state whose chain end led into (s, 0) at i (s: stayed, m == 1).
+  // stayed[i*S + s]: (s, m - 1) at i came from (s, m - 1) rather than (s, m - 2).
+  std::vector<std::uint16_t> entered_from(n * S);
+  std::vector<unsigned char> stayed(n * S, 0);
+  for (std::size_t i = 1; i < n; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    for (std::size_t s = 0; s < S; ++s) {
+      double best = kImpossible;
+      std::size_t from = s;
+      if (m == 1) best = value[at(s, 0)];
+      for (std::size_t p = 0; p < S; ++p) {
+        if (p == s || !network.allowed[p][s]) continue;
+        const double v = value[at(p, m - 1)] - network.switch_cost;
+        if (v > best) {
+          best = v;
+          from = p;
+        }
+      }
+      const double own = score_of(scores, ii, s);
+      next[at(s, 0)] = best + own;
+      entered_from[i * S + s] = static_cast<std::uint16_t>(from);
+      for (std::size_t k = 1; k + 1 < m; ++k) next[at(s, k)] = value[at(s, k - 1)] + own;
+      if (m >= 2) {
+        const double stay = value[at(s, m - 1)], advance = value[at(s, m - 2)];
+        stayed[i * S + s] = stay >= advance;
+        next[at(s, m - 1)] = std::max(stay, advance) + own;
+      }
+    }
+    std::swap(value, next);
+  }
+
+  std::size_t s = 0;
+  for (std::size_t c = 1; c < S; ++c)
+    if (value[at(c, m - 1)] > value[at(s, m - 1)]) s = c;
+  std::size_t k = m - 1;
+  std::vector<std::size_t> out(n);
+  for (std::size_t i = n - 1; i > 0; --i) {
+    out[i] = s;
+    if (k == 0) {
+      s = entered_from[i * S + s];
+      k = m - 1;
+    } else if (k + 1 < m || !stayed[i * S + s]) {
+      --k;
+    }
+  }
+  out[0] = s;
+  return out;
+}
+
+}  // namespace contactid

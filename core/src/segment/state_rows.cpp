@@ -1,0 +1,67 @@
+#include "contactid/segment/state_rows.hpp"
+
+#include <Eigen/Geometry>
+
+namespace contactid {
+namespace {
+
+// Small enough for first order at the noise levels of interest, large enough
+// to stay far above rounding of values of order 1.
+constexpr double kPositionStep = 1e-7;  // m
+constexpr double kRotationStep = 1e-7;  // rad
+
+LinearSystem rows_at(const StateModel& state, const PoseMatrix& pose) {
+  const SegmentPoses one{std::span<const PoseMatrix>(&pose, 1), 0};
+  return build_state_system(state, std::span<const SegmentPoses>(&one, 1));
+}
+
+PoseMatrix perturbed(const PoseMatrix& pose, int axis, bool rotate, double step) {
+  PoseMatrix out = pose;
+  if (!rotate) {
+    out.position[static_cast<std::size_t>(axis)] += step;
+    return out;
+  }
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(step, Eigen::Vector3d::Unit(axis)).toRotationMatrix() * pose.R();
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.rotation.data()) = R;
+  return out;
+}
+
+}  // namespace
+
+StateRows state_rows(const StateModel& state, std::span<const PoseMatrix> poses) {
+  const SegmentPoses run{poses, 0};
+  LinearSystem sys = build_state_system(state, std::span<const SegmentPoses>(&run, 1));
+  StateRows out;
+  out.unknowns = std::move(sys.unknowns);
+  out.A = std::move(sys.A);
+  out.b = std::move(sys.b);
+  out.row_kind = std::move(sys.row_kind);
+  out.offset.assign(poses.size() + 1, 0);
+  // Rows of a sample are consecutive and in sample order (build_state_system).
+  for (int s : sys.row_sample) ++out.offset[static_cast<std::size_t>(s) + 1];
+  for (std::size_t i = 0; i < poses.size(); ++i) out.offset[i + 1] += out.offset[i];
+  return out;
+}
+
+Eigen::MatrixXd residual_covariance(const StateModel& state, const PoseMatrix& pose,
+                                    const Eigen::VectorXd& y, const PoseNoise& noise,
+                                    Eigen::Index rows) {
+  const LinearSystem base = rows_at(state, pose);
+  if (base.rows() != rows || rows == 0) return {};
+  const Eigen::VectorXd r0 = base.b - base.A * y;
+  Eigen::MatrixXd J(rows, 6);
+  for (int k = 0; k < 6; ++k) {
+    const bool rotate = k >= 3;
+    const double step = rotate ? kRotationStep : kPositionStep;
+    const LinearSystem moved = rows_at(state, perturbed(pose, k % 3, rotate, step));
+    if (moved.rows() != rows) return {};
+    J.col(k) = (moved.b - moved.A * y - r0) / step;
+  }
+  Eigen::Matrix<double, 6, 1> variances;
+  variances.head<3>().setConstant(noise.position_std * noise.position_std);
+  variances.tail<3>().setConstant(noise.orientation_std * noise.orientation_std);
+  return J * variances.asDiagonal() * J.transpose();
+}
+
+}  // namespace contactid

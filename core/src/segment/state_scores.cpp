@@ -1,0 +1,293 @@
+#include "contactid/segment/state_scores.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "contactid/segment/state_rows.hpp"
+#include "contactid/solve/solve.hpp"
+
+namespace contactid {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Relative pivot threshold of the window fits: below it a direction is not
+// fitted (it then leaves the residual as it is and takes no degree of freedom).
+constexpr double kRankThreshold = 1e-9;
+// Standard normal quantile of the diagnostics' chi^2 acceptance (99.9%).
+constexpr double kAcceptanceZ = 3.090232;
+
+struct BlockFit {
+  Eigen::VectorXd x;
+  double chi2 = kNaN;
+  Eigen::Index rank = 0;
+  double condition = kNaN;
+};
+
+// Least squares of b ~ A x on column-scaled A with rank detection.
+BlockFit fit_block(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                   const Eigen::Ref<const Eigen::VectorXd>& b) {
+  BlockFit fit;
+  const Eigen::Index k = A.cols();
+  if (k == 0) {
+    fit.chi2 = b.squaredNorm();
+    fit.condition = 1.0;
+    return fit;
+  }
+  Eigen::VectorXd scale = A.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < k; ++j)
+    if (!(scale(j) > 0.0)) scale(j) = 1.0;
+  const Eigen::MatrixXd As = A * scale.cwiseInverse().asDiagonal();
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(As.rows(), k);
+  qr.setThreshold(kRankThreshold);
+  qr.compute(As);
+  fit.rank = qr.rank();
+  fit.x = qr.solve(b).cwiseQuotient(scale);
+  fit.chi2 = (b - A * fit.x).squaredNorm();
+  const Eigen::Index r = std::min<Eigen::Index>(k, As.rows());
+  const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(r, k).triangularView<Eigen::Upper>();
+  const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(R).singularValues();
+  fit.condition = s(s.size() - 1) > 0.0 && r == k ? s(0) / s(s.size() - 1)
+                                                  : std::numeric_limits<double>::infinity();
+  return fit;
+}
+
+// R^2 = 1 - SSR / SST with SST about the mean of each row kind.
+double centred_r2_of(const Eigen::Ref<const Eigen::VectorXd>& b,
+                     const Eigen::Ref<const Eigen::VectorXd>& e, const std::vector<int>& kinds,
+                     Eigen::Index first_row) {
+  std::vector<std::pair<double, int>> sums;
+  auto slot = [&](int kind) -> std::pair<double, int>& {
+    if (static_cast<std::size_t>(kind) >= sums.size())
+      sums.resize(static_cast<std::size_t>(kind) + 1, {0.0, 0});
+    return sums[static_cast<std::size_t>(kind)];
+  };
+  for (Eigen::Index i = 0; i < b.size(); ++i) {
+    auto& s = slot(kinds[static_cast<std::size_t>(first_row + i)]);
+    s.first += b(i);
+    s.second += 1;
+  }
+  double sst = 0.0;
+  for (Eigen::Index i = 0; i < b.size(); ++i) {
+    const auto& s = slot(kinds[static_cast<std::size_t>(first_row + i)]);
+    const double d = b(i) - s.first / s.second;
+    sst += d * d;
+  }
+  return sst > 0.0 ? 1.0 - e.squaredNorm() / sst : kNaN;
+}
+
+// Wilson-Hilferty approximation of the chi^2 quantile with `dof` degrees.
+double chi2_quantile(double dof, double z) {
+  const double c = 2.0 / (9.0 * dof);
+  return dof * std::pow(1.0 - c + z * std::sqrt(c), 3);
+}
+
+std::size_t expected_rows(const StateModel& state) {
+  std::size_t rows = 0;
+  for (const auto& c : state.contacts) rows += static_cast<std::size_t>(c.rows_per_sample());
+  return rows;
+}
+
+struct Columns {
+  std::vector<Eigen::Index> fixed, free;
+  Eigen::VectorXd fixed_values;
+};
+
+Columns split_columns(const std::vector<std::string>& unknowns,
+                      const std::map<std::string, double>& fixed) {
+  Columns c;
+  std::vector<double> values;
+  for (std::size_t j = 0; j < unknowns.size(); ++j) {
+    auto it = fixed.find(unknowns[j]);
+    if (it != fixed.end()) {
+      c.fixed.push_back(static_cast<Eigen::Index>(j));
+      values.push_back(it->second);
+    } else {
+      c.free.push_back(static_cast<Eigen::Index>(j));
+    }
+  }
+  c.fixed_values =
+      Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  return c;
+}
+
+Eigen::MatrixXd columns_of(const Eigen::MatrixXd& A, const std::vector<Eigen::Index>& cols) {
+  Eigen::MatrixXd out(A.rows(), static_cast<Eigen::Index>(cols.size()));
+  for (std::size_t j = 0; j < cols.size(); ++j)
+    out.col(static_cast<Eigen::Index>(j)) = A.col(cols[j]);
+  return out;
+}
+
+StateScores empty_scores(std::size_t n) {
+  StateScores out;
+  out.score.assign(n, 0.0);
+  out.windows.r2.assign(n, kNaN);
+  out.windows.condition.assign(n, kNaN);
+  out.windows.residual_std.assign(n, kNaN);
+  out.windows.accepted.assign(n, 0);
+  return out;
+}
+
+}  // namespace
+
+std::size_t aligned_window_start(std::size_t i, std::size_t n, std::size_t window,
+                                 WindowAlignment alignment) {
+  long first = static_cast<long>(i);
+  if (alignment == WindowAlignment::centered) first -= static_cast<long>(window / 2);
+  if (alignment == WindowAlignment::trailing) first -= static_cast<long>(window) - 1;
+  return static_cast<std::size_t>(std::clamp<long>(first, 0, static_cast<long>(n - window)));
+}
+
+StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatrix> poses,
+                              const std::map<std::string, double>& fixed, const PoseNoise& noise,
+                              const ScoreSettings& settings) {
+  const std::size_t n = poses.size();
+  StateScores out = empty_scores(n);
+  const double log_kappa = std::log(settings.outlier_scale);
+  const double shrink = 1.0 - 1.0 / (settings.outlier_scale * settings.outlier_scale);
+  const double worst_row = log_kappa - 0.5 * shrink * settings.residual_cap;
+  const double worst_sample = static_cast<double>(expected_rows(state)) * worst_row;
+  if (n == 0) return out;
+  const std::size_t W = std::min(settings.window, n);
+  const std::size_t starts = n - W + 1;
+
+  const StateRows rows = state_rows(state, poses);
+  const Columns cols = split_columns(rows.unknowns, fixed);
+  const Eigen::VectorXd b = rows.b - columns_of(rows.A, cols.fixed) * cols.fixed_values;
+  const Eigen::MatrixXd A = columns_of(rows.A, cols.free);
+  auto block_rows = [&](std::size_t first, std::size_t count) {
+    return std::pair<Eigen::Index, Eigen::Index>{rows.offset[first],
+                                                 rows.offset[first + count] - rows.offset[first]};
+  };
+  auto full_unknowns = [&](const Eigen::VectorXd& x_free) {
+    Eigen::VectorXd y(static_cast<Eigen::Index>(rows.unknowns.size()));
+    for (std::size_t j = 0; j < cols.fixed.size(); ++j)
+      y(cols.fixed[j]) = cols.fixed_values(static_cast<Eigen::Index>(j));
+    for (std::size_t j = 0; j < cols.free.size(); ++j)
+      y(cols.free[j]) = x_free.size() ? x_free(static_cast<Eigen::Index>(j)) : 0.0;
+    return y;
+  };
+
+  // Unweighted fits give the unknowns at which each sample's row covariance
+  // is evaluated (the covariance depends on them only through lever arms).
+  std::vector<Eigen::VectorXd> reference(starts);
+  for (std::size_t j = 0; j < starts; ++j) {
+    const auto [r0, m] = block_rows(j, W);
+    reference[j] = fit_block(A.middleRows(r0, m), b.segment(r0, m)).x;
+  }
+
+  Eigen::MatrixXd Aw = A;
+  Eigen::VectorXd bw = b;
+  std::vector<unsigned char> usable(n, 0);
+  std::vector<Eigen::Index> usable_rows(n + 1, 0);  // prefix sums
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Index r0 = rows.offset[i], m = rows.rows_of(i);
+    bool ok = m > 0;
+    if (ok) {
+      const Eigen::VectorXd y =
+          full_unknowns(reference[aligned_window_start(i, n, W, WindowAlignment::centered)]);
+      const Eigen::MatrixXd C = residual_covariance(state, poses[i], y, noise, m);
+      Eigen::LLT<Eigen::MatrixXd> llt;
+      if (C.size() > 0) llt.compute(C);
+      ok = C.size() > 0 && llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0;
+      if (ok) {
+        Aw.middleRows(r0, m) = llt.matrixL().solve(A.middleRows(r0, m));
+        bw.segment(r0, m) = llt.matrixL().solve(b.segment(r0, m));
+        ok = Aw.middleRows(r0, m).allFinite() && bw.segment(r0, m).allFinite();
+      }
+    }
+    if (!ok) {  // the sample carries no evidence for this state
+      Aw.middleRows(r0, m).setZero();
+      bw.segment(r0, m).setZero();
+    }
+    usable[i] = ok;
+    usable_rows[i + 1] = usable_rows[i] + (ok ? m : 0);
+  }
+
+  std::vector<BlockFit> fits(starts);
+  std::vector<double> per_dof(starts, std::numeric_limits<double>::infinity());
+  std::vector<double> inflation(starts, 1.0);
+  for (std::size_t j = 0; j < starts; ++j) {
+    const auto [r0, m] = block_rows(j, W);
+    fits[j] = fit_block(Aw.middleRows(r0, m), bw.segment(r0, m));
+    const double used = static_cast<double>(usable_rows[j + W] - usable_rows[j]);
+    const double dof = used - static_cast<double>(fits[j].rank);
+    if (dof > 0.0) {
+      per_dof[j] = fits[j].chi2 / dof;
+      inflation[j] = used / dof;
+    }
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = aligned_window_start(i, n, W, settings.alignment);
+    if (std::isfinite(per_dof[a])) {
+      const auto [r0, m] = block_rows(a, W);
+      const double dof = fits[a].chi2 / per_dof[a];
+      out.windows.residual_std[i] = std::sqrt(per_dof[a]);
+      out.windows.condition[i] = fits[a].condition;
+      out.windows.accepted[i] = fits[a].chi2 <= chi2_quantile(dof, kAcceptanceZ);
+      out.windows.r2[i] = centred_r2_of(
+          b.segment(r0, m), b.segment(r0, m) - A.middleRows(r0, m) * fits[a].x, rows.row_kind, r0);
+    }
+    if (!usable[i]) {
+      out.score[i] = worst_sample;
+      continue;
+    }
+    std::size_t best = starts;
+    const std::size_t lo = i + 1 >= W ? i + 1 - W : 0, hi = std::min(i, starts - 1);
+    for (std::size_t j = lo; j <= hi; ++j)
+      if (std::isfinite(per_dof[j]) && (best == starts || per_dof[j] < per_dof[best])) best = j;
+    if (best == starts) {
+      out.score[i] = worst_sample;
+      continue;
+    }
+    const Eigen::Index r0 = rows.offset[i], m = rows.rows_of(i);
+    const Eigen::VectorXd e = bw.segment(r0, m) - Aw.middleRows(r0, m) * fits[best].x;
+    double s = 0.0;
+    for (Eigen::Index r = 0; r < m; ++r)
+      s +=
+          log_kappa - 0.5 * shrink * std::min(e(r) * e(r) * inflation[best], settings.residual_cap);
+    out.score[i] = s;
+  }
+  return out;
+}
+
+StateScores paper_scores(const StateModel& state, std::span<const PoseMatrix> poses,
+                         const ScoreSettings& settings) {
+  const std::size_t n = poses.size();
+  StateScores out = empty_scores(n);
+  if (n == 0) return out;
+  const std::size_t W = std::min(settings.window, n);
+  const double per_row = std::log(settings.outlier_scale);
+  const double rows_per_sample = static_cast<double>(expected_rows(state));
+  const StateRows rows = state_rows(state, poses);
+  SolveOptions options;
+  options.estimator = settings.estimator == FitMethod::tls ? Estimator::tls : Estimator::ls;
+  options.max_std = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = aligned_window_start(i, n, W, settings.alignment);
+    const Eigen::Index r0 = rows.offset[a], m = rows.offset[a + W] - r0;
+    LinearSystem sys;
+    sys.A = rows.A.middleRows(r0, m);
+    sys.b = rows.b.segment(r0, m);
+    sys.unknowns = rows.unknowns;
+    sys.row_kind.assign(rows.row_kind.begin() + r0, rows.row_kind.begin() + r0 + m);
+    for (std::size_t s = a; s < a + W; ++s)
+      sys.row_sample.insert(sys.row_sample.end(), static_cast<std::size_t>(rows.rows_of(s)),
+                            static_cast<int>(s));
+    const Solution sol = solve_system(sys, options);
+    const bool accepted =
+        sol.r2 >= settings.r2_threshold && sol.condition_number <= settings.condition_limit;
+    out.windows.r2[i] = sol.r2;
+    out.windows.condition[i] = sol.condition_number;
+    out.windows.residual_std[i] = sol.residual_std;
+    out.windows.accepted[i] = accepted;
+    out.score[i] = (accepted ? per_row : -per_row) * rows_per_sample;
+  }
+  return out;
+}
+
+}  // namespace contactid
