@@ -30,13 +30,21 @@ transitions:                    # allowed successors of each state
   c3: [free, c2, c23]
   c23: [free, c2]
 incompatible: []                # pairs of contacts that cannot be active together
-segmentation:                   # moving-window fits that label each sample with a state
+segmentation:                   # which state each sample is in (docs/segmentation.md)
+  method: likelihood            # likelihood (default) | paper (R^2 acceptance, for comparison)
   window: 30                    # samples (paper: 30)
   alignment: centered           # centered | trailing | leading
-  r2_threshold: 0.99            # paper: 0.99
-  condition_limit: 1.0e4        # column-scaled condition number
-  estimator: tls                # ls | tls | iv (tls: mixed LS-TLS, the paper's choice)
-  min_segment_samples: 10
+  min_segment_samples: 10       # no run of a state is shorter
+  switch_penalty: 10.0          # log-likelihood cost of a change of state
+  outlier_scale: 10.0           # spread of residuals no contact explains, in noise stds
+  residual_cap: 25.0            # cap on a row's squared normalised residual (outliers)
+  max_iterations: 10            # segmentation-estimation rounds
+  r2_threshold: 0.99            # paper method: R^2 acceptance (paper: 0.99)
+  condition_limit: 1.0e4        # paper method: column-scaled condition number limit
+  estimator: tls                # paper method: ls | tls (mixed LS-TLS, the paper's choice)
+# noise:                        # pose noise; estimated from the data when absent
+#   position_std: 5.0e-5        # m, per axis
+#   orientation_std: 8.7e-4     # rad, per axis of the rotation vector
 estimation:                     # estimates over whole segments, once they are known
   estimator: iv                 # ls | tls | iv; iv is consistent under orientation noise (docs/estimation.md)
   rank_tolerance: 1.0e-9        # relative, on unscaled singular values

@@ -122,11 +122,32 @@ TEST(EstimateCli, ListPluginsShowsTheProjectPlugins) {
     EXPECT_NE(r.out.find(p), std::string::npos) << p;
 }
 
-TEST(EstimateCli, AutomaticSegmentationSaysItIsNotAvailable) {
-  const CliRun r = run_cli("--task " + kExample + "/task.yaml --input " + kExample +
-                           "/insertion.csv --output " + tmp("x.json"));
-  EXPECT_EQ(r.code, 7) << r.out;
-  EXPECT_NE(r.out.find("--use-labels"), std::string::npos);
+TEST(EstimateCli, AutomaticSegmentationOfTheExampleAgreesWithItsLabels) {
+  const fs::path result = test_dir() / "auto.json", seg = test_dir() / "auto.csv";
+  const CliRun r =
+      run_cli("--task " + kExample + "/task.yaml --input " + kExample + "/insertion.csv --output " +
+              result.string() + " --segmentation " + seg.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("automatic segmentation:"), std::string::npos) << r.out;
+  std::ifstream in(result);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["run"]["segmentation"], "automatic");
+  EXPECT_EQ(j["segmentation"]["method"], "likelihood");
+  EXPECT_TRUE(j["segmentation"]["converged"].get<bool>());
+  EXPECT_GE(j["agreement"]["per_sample_in_contact"].get<double>(), 0.97);
+  EXPECT_EQ(j["agreement"]["boundaries"].size(), 12u);  // three insertions, four changes each
+  for (const auto& b : j["agreement"]["boundaries"]) {
+    ASSERT_FALSE(b["offset_samples"].is_null()) << b;
+    EXPECT_LE(std::abs(b["offset_samples"].get<long>()), 5) << b;
+  }
+  for (const auto& name : {"peg_radius", "peg_length", "surface_height", "hole_center_x",
+                           "hole_center_y", "hole_radius"})
+    EXPECT_TRUE(j["parameters"].contains(name)) << name;
+  std::ifstream seg_in(seg);
+  std::string line;
+  std::size_t lines = 0;
+  while (std::getline(seg_in, line)) ++lines;
+  EXPECT_EQ(lines, contactid::io::read_pose_file(kExample + "/insertion.csv").size() + 1);
 }
 
 }  // namespace

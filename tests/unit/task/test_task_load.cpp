@@ -55,7 +55,7 @@ TEST(TaskLoad, ExampleFileHasTheStatedValues) {
       {"c1", {"free", "c2"}},
       {"c2", {"free", "c1", "c3", "c23"}},
       {"c3", {"free", "c2", "c23"}},
-      {"c23", {"free", "c2", "c3"}}};
+      {"c23", {"free", "c2"}}};
   EXPECT_EQ(c.transitions, transitions);
   EXPECT_TRUE(c.incompatible.empty());
 

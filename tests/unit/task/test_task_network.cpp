@@ -22,7 +22,7 @@ TEST(TaskNetwork, StateNamingAnUnknownContact) {
 
 TEST(TaskNetwork, TransitionFromAnUnknownState) {
   const std::string text =
-      replaced(example_text(), "  c23: [free, c2, c3]", "  c23: [free, c2, c3]\n  c32: [free]");
+      replaced(example_text(), "  c23: [free, c2]", "  c23: [free, c2]\n  c32: [free]");
   const auto f = parse_failure(text);
   EXPECT_PROBLEM(f, line_with(text, "  c32: [free]"),
                  "transitions.c32: unknown state 'c32'; defined: free, c1, c2, c3, c23");
@@ -59,7 +59,7 @@ TEST(TaskNetwork, UnreachableStatesAreNamed) {
 TEST(TaskNetwork, StatesWithTheSameContacts) {
   std::string text =
       replaced(example_text(), "  c23: [c2, c3]", "  c23: [c2, c3]\n  c32: [c3, c2]");
-  text = replaced(text, "  c23: [free, c2, c3]", "  c23: [free, c2, c3, c32]\n  c32: [free]");
+  text = replaced(text, "  c23: [free, c2]", "  c23: [free, c2, c3, c32]\n  c32: [free]");
   const auto f = parse_failure(text);
   EXPECT_PROBLEM(f, line_with(text, "  c32: [c3, c2]"),
                  "states.c32: has the same contacts as state 'c23' (line " +
@@ -104,7 +104,7 @@ TEST(TaskNetwork, UnusedContactAndPluginAreWarnings) {
 }
 
 TEST(TaskNetwork, TerminalStateIsAWarning) {
-  const std::string text = replaced(example_text(), "  c23: [free, c2, c3]\n", "");
+  const std::string text = replaced(example_text(), "  c23: [free, c2]\n", "");
   const TaskConfig c = parse_task_config(text, test::kSource);
   ASSERT_EQ(c.warnings.size(), 1u);
   EXPECT_TRUE(test::has_problem(c.warnings[0], test::kSource, line_with(text, "  c23: [c2, c3]"),

@@ -1,0 +1,195 @@
+// Automatic segmentation and estimation end to end on simulated insertions
+// (issue 3's bars), with the task network of examples/peg_in_hole.
+#include <gtest/gtest.h>
+
+#include "contactid/estimate/task_options.hpp"
+#include "contactid/segment/agreement.hpp"
+#include "contactid/segment/segmentation.hpp"
+#include "peg_support.hpp"
+
+namespace contactid {
+namespace {
+
+const TaskConfig& example_task() {
+  static const TaskConfig task =
+      load_task_config(std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole/task.yaml");
+  return task;
+}
+
+SegmentationSetup setup_for(const TaskConfig& task) {
+  std::vector<StateModel> states;
+  for (const auto& s : task.states) {
+    StateModel m{s.name, {}};
+    for (const auto& c : s.contacts) {
+      const ContactSpec* spec = task.find_contact(c);
+      m.contacts.push_back(test::bind(c, spec->model, spec->motion));
+    }
+    states.push_back(std::move(m));
+  }
+  EstimationOptions est = estimation_options(task);
+  est.window = 0;
+  return segmentation_setup(task, std::move(states), est);
+}
+
+struct AutoRun {
+  SegmentationOutcome outcome;
+  Agreement agreement;
+};
+
+AutoRun run(const std::vector<sim::SimResult>& trials, const TaskConfig& task = example_task()) {
+  std::vector<std::vector<PoseMatrix>> poses;
+  std::vector<std::vector<std::string>> labels;
+  for (const auto& t : trials) {
+    poses.push_back(to_matrices(t.trajectory));
+    labels.push_back(t.trajectory.labels);
+  }
+  AutoRun r{segment_and_estimate(setup_for(task), poses), {}};
+  r.agreement = compare_segmentations(r.outcome.states, labels);
+  return r;
+}
+
+sim::SimConfig noisy(std::uint64_t seed) {
+  sim::SimConfig c;
+  c.position_noise = 5e-5;
+  c.orientation_noise = 0.05 * sim::kDeg;
+  c.seed = seed;
+  return c;
+}
+
+const std::set<std::string> kContact = {"c1", "c2", "c23"};
+
+// Largest |error| / std over the parameters; all six must be estimated.
+double worst_z(const EstimationResult& e, const sim::SimResult& sim) {
+  double worst = 0.0;
+  for (const auto& [name, truth] : sim.truth.parameters) {
+    const auto it = e.parameters.find(name);
+    if (it == e.parameters.end()) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, std::abs(it->second.value - truth) / it->second.std);
+  }
+  return worst;
+}
+
+TEST(Automatic, DefaultInsertionOverThirtySeedsMeetsTheBars) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const auto sim = sim::simulate(noisy(seed));
+    const AutoRun r = run({sim});
+    EXPECT_TRUE(r.outcome.converged) << seed;
+    EXPECT_GE(r.agreement.fraction_over(kContact), 0.97) << seed;
+    const auto worst = r.agreement.worst_offset();
+    ASSERT_TRUE(worst.has_value()) << seed << ": a true boundary has no automatic one";
+    EXPECT_LE(*worst, 5) << seed;
+    EXPECT_LE(worst_z(r.outcome.estimate, sim), 3.0) << seed;
+  }
+}
+
+// At 1% clearance the peg upright in the hole is within noise of touching
+// the far wall, so c2 and c23 overlap in evidence and the end of c23 is
+// ambiguous (DESIGN.md section 4): this records what holds there, which is
+// less than the default insertion's bars (see docs/segmentation.md).
+TEST(Automatic, TightClearanceOverThirtySeedsAsMeasured) {
+  std::size_t meeting_all = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    sim::SimConfig c = noisy(seed);
+    c.hole_radius = 1.01 * c.peg_radius;
+    const auto sim = sim::simulate(c);
+    const AutoRun r = run({sim});
+    const double agree = r.agreement.fraction_over(kContact);
+    EXPECT_GE(agree, 0.92) << seed;
+    EXPECT_LE(worst_z(r.outcome.estimate, sim), 3.5) << seed;
+    for (const auto& b : r.agreement.boundaries)
+      if (b.to != "free") {
+        ASSERT_TRUE(b.offset.has_value()) << seed << " " << b.from << "->" << b.to;
+        EXPECT_LE(std::abs(*b.offset), 5) << seed << " " << b.from << "->" << b.to;
+      }
+    const auto worst = r.agreement.worst_offset();
+    meeting_all += agree >= 0.97 && worst && *worst <= 5 && worst_z(r.outcome.estimate, sim) <= 3;
+  }
+  EXPECT_GE(meeting_all, 18u);  // measured: 19 of 30
+}
+
+TEST(Automatic, ThreeInsertionsInOneLog) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    sim::SimConfig c = noisy(seed);
+    c.insertions = 3;
+    const auto sim = sim::simulate(c);
+    const AutoRun r = run({sim});
+    EXPECT_GE(r.agreement.fraction_over(kContact), 0.97) << seed;
+    ASSERT_EQ(r.agreement.boundaries.size(), 12u);
+    // The end of c23 is found up to 6 samples late: the peg leaves the hole
+    // slowly at first and stays within noise of the wall (docs/segmentation.md).
+    for (const auto& b : r.agreement.boundaries) {
+      ASSERT_TRUE(b.offset.has_value()) << seed;
+      EXPECT_LE(std::abs(*b.offset), b.to == "free" ? 6 : 5) << seed << " " << b.from;
+    }
+    EXPECT_LE(worst_z(r.outcome.estimate, sim), 3.0) << seed;
+    EXPECT_EQ(r.outcome.estimate.circle->method, "circle_fit");
+  }
+}
+
+TEST(Automatic, ThreeTrialsAsThreeInputs) {
+  std::vector<sim::SimResult> trials;
+  for (int k = 0; k < 3; ++k) {
+    sim::SimConfig c = noisy(11 + static_cast<std::uint64_t>(k));
+    c.heading = k * 120.0 * sim::kDeg;
+    trials.push_back(sim::simulate(c));
+  }
+  const AutoRun r = run(trials);
+  EXPECT_GE(r.agreement.fraction_over(kContact), 0.97);
+  EXPECT_EQ(r.outcome.states.size(), 3u);
+  for (const auto& seg : r.outcome.segments) EXPECT_LT(seg.input, 3u);
+  EXPECT_LE(worst_z(r.outcome.estimate, trials[0]), 3.0);
+  ASSERT_TRUE(r.outcome.estimate.circle.has_value());
+  EXPECT_EQ(r.outcome.estimate.circle->method, "circle_fit");
+}
+
+TEST(Automatic, ExactDataRecoverTheGeometry) {
+  sim::SimConfig c;
+  c.insertions = 3;
+  const auto sim = sim::simulate(c);
+  const AutoRun r = run({sim});
+  EXPECT_EQ(r.agreement.fraction_over(kContact), 1.0);
+  for (const auto& [name, truth] : sim.truth.parameters)
+    EXPECT_NEAR(r.outcome.estimate.parameters.at(name).value, truth, 1e-9) << name;
+}
+
+TEST(Automatic, ConfiguredNoiseIsUsedAndReported) {
+  TaskConfig task = example_task();
+  task.noise = NoiseSettings{5e-5, 0.05 * sim::kDeg};
+  const AutoRun r = run({sim::simulate(noisy(4))}, task);
+  EXPECT_FALSE(r.outcome.noise_estimated);
+  EXPECT_DOUBLE_EQ(r.outcome.noise.position_std, 5e-5);
+  EXPECT_GE(r.agreement.fraction_over(kContact), 0.97);
+}
+
+TEST(Automatic, EstimatedNoiseIsCloseToTheTruth) {
+  const AutoRun r = run({sim::simulate(noisy(4))});
+  EXPECT_TRUE(r.outcome.noise_estimated);
+  EXPECT_NEAR(r.outcome.noise.position_std / 5e-5, 1.0, 0.12);
+  EXPECT_NEAR(r.outcome.noise.orientation_std / (0.05 * sim::kDeg), 1.0, 0.12);
+}
+
+// The paper's R^2 acceptance stays selectable; on these data it is much
+// weaker (docs/segmentation.md has the figures), so only its mechanics are
+// checked here: one round, the network's rules, a state per sample.
+TEST(Automatic, PaperMethodRunsOneRoundUnderTheNetwork) {
+  TaskConfig task = example_task();
+  task.segmentation.method = SegmentationMethod::paper;
+  const auto sim = sim::simulate(noisy(1));
+  const AutoRun r = run({sim}, task);
+  EXPECT_EQ(r.outcome.iterations.size(), 1u);
+  ASSERT_EQ(r.outcome.states[0].size(), sim.trajectory.size());
+  EXPECT_EQ(r.outcome.states[0].front(), "free");
+  for (const auto& seg : r.outcome.segments)
+    EXPECT_GE(seg.size(), task.segmentation.min_segment_samples);
+  EXPECT_FALSE(r.outcome.windows[0].at("c1").r2.empty());
+}
+
+TEST(Automatic, TooShortToEstimateTheNoiseSaysSo) {
+  const auto sim = sim::simulate(noisy(1));
+  std::vector<PoseMatrix> few;
+  for (std::size_t i = 0; i < 6; ++i) few.push_back(to_matrix(sim.trajectory.samples[i]));
+  EXPECT_THROW(segment_and_estimate(setup_for(example_task()), {few}), NotIdentifiable);
+}
+
+}  // namespace
+}  // namespace contactid

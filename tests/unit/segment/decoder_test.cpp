@@ -1,0 +1,96 @@
+// The task network's Viterbi decoder against sequences worked out by hand.
+#include <gtest/gtest.h>
+
+#include "contactid/segment/state_decoder.hpp"
+
+namespace contactid {
+namespace {
+
+// free -> a -> b -> free; b -> a is not allowed.
+DecoderNetwork chain(std::size_t min_duration, double switch_cost) {
+  DecoderNetwork n;
+  n.states = {"free", "a", "b"};
+  n.allowed = {{0, 1, 0}, {1, 0, 1}, {1, 0, 0}};
+  n.min_duration = min_duration;
+  n.switch_cost = switch_cost;
+  n.initial_cost = 1e9;
+  return n;
+}
+
+Eigen::MatrixXd scores_favouring(const std::vector<std::size_t>& best, double margin) {
+  Eigen::MatrixXd s = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(best.size()), 3);
+  for (std::size_t i = 0; i < best.size(); ++i)
+    s(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(best[i])) = margin;
+  return s;
+}
+
+TEST(Decoder, FollowsClearEvidence) {
+  const std::vector<std::size_t> truth = {0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 0, 0};
+  EXPECT_EQ(decode_states(scores_favouring(truth, 10.0), chain(1, 1.0)), truth);
+}
+
+TEST(Decoder, ShortBlipCostsMoreThanItExplains) {
+  // One sample favouring b by 1.5 inside a run of a: two changes at 1 each
+  // (a -> b -> a is not even allowed), so the decoder stays in a.
+  std::vector<std::size_t> truth = {0, 1, 1, 1, 2, 1, 1, 1};
+  const auto out = decode_states(scores_favouring(truth, 1.5), chain(1, 1.0));
+  EXPECT_EQ(out[4], 1u);
+}
+
+TEST(Decoder, DisallowedTransitionIsNeverTaken) {
+  // Evidence says free -> b directly, which the network forbids: the decoder
+  // goes through a, which is allowed, as late as it can.
+  const std::vector<std::size_t> evidence = {0, 0, 0, 2, 2, 2, 2};
+  const auto out = decode_states(scores_favouring(evidence, 5.0), chain(1, 0.1));
+  for (std::size_t i = 1; i < out.size(); ++i)
+    if (out[i] != out[i - 1]) {
+      const auto& net = chain(1, 0.1);
+      EXPECT_TRUE(net.allowed[out[i - 1]][out[i]]) << i;
+    }
+  EXPECT_EQ(out.front(), 0u);
+  EXPECT_EQ(out.back(), 2u);
+}
+
+TEST(Decoder, MinimumDurationIsExact) {
+  // A run of 3 samples of a with a minimum of 5: the decoder must either
+  // make the run 5 long or skip it; with free -> b forbidden it lengthens it
+  // (free needs 5 too, so: free 5, a 5, b 7).
+  const std::vector<std::size_t> evidence = {0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2};
+  const auto out = decode_states(scores_favouring(evidence, 3.0), chain(5, 0.5));
+  std::size_t run = 1;
+  for (std::size_t i = 1; i <= out.size(); ++i) {
+    if (i == out.size() || out[i] != out[i - 1]) {
+      EXPECT_GE(run, 5u) << "run ending at " << i;
+      run = 1;
+    } else {
+      ++run;
+    }
+  }
+  EXPECT_EQ(std::count(out.begin(), out.end(), 1u), 5);
+}
+
+TEST(Decoder, StartsInTheInitialState) {
+  const std::vector<std::size_t> evidence = {1, 1, 1, 1, 1, 1};
+  const auto out = decode_states(scores_favouring(evidence, 2.0), chain(2, 0.1));
+  EXPECT_EQ(out.front(), 0u);
+  EXPECT_EQ(out.back(), 1u);
+}
+
+TEST(Decoder, InputShorterThanTheMinimumIsOneRun) {
+  const auto out = decode_states(scores_favouring({0, 0, 0}, 1.0), chain(10, 1.0));
+  EXPECT_EQ(out, (std::vector<std::size_t>{0, 0, 0}));
+}
+
+TEST(Decoder, NaNScoresAreImpossible) {
+  Eigen::MatrixXd s = scores_favouring({0, 1, 1, 1}, 1.0);
+  s(2, 1) = std::numeric_limits<double>::quiet_NaN();
+  const auto out = decode_states(s, chain(1, 0.1));
+  EXPECT_NE(out[2], 1u);
+}
+
+TEST(Decoder, MismatchedShapesAreRefused) {
+  EXPECT_THROW(decode_states(Eigen::MatrixXd::Zero(4, 2), chain(1, 1.0)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace contactid

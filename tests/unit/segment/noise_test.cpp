@@ -1,0 +1,48 @@
+// The pose-noise estimate against the simulator's known noise.
+#include <gtest/gtest.h>
+
+#include "contactid/segment/pose_noise.hpp"
+#include "contactid/sim/simulate.hpp"
+
+namespace contactid {
+namespace {
+
+PoseNoise estimate(double position, double orientation, std::uint64_t seed, double rate = 50.0) {
+  sim::SimConfig c;
+  c.position_noise = position;
+  c.orientation_noise = orientation;
+  c.seed = seed;
+  c.rate = rate;
+  const auto poses = to_matrices(sim::simulate(c).trajectory);
+  return estimate_pose_noise(std::vector<std::vector<PoseMatrix>>{poses});
+}
+
+TEST(PoseNoise, RecoversTheSimulatedNoise) {
+  // 501 samples x 3 axes: the robust scale has a relative std of about 3.5%.
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const PoseNoise n = estimate(5e-5, 0.05 * sim::kDeg, seed);
+    EXPECT_NEAR(n.position_std / 5e-5, 1.0, 0.12) << seed;
+    EXPECT_NEAR(n.orientation_std / (0.05 * sim::kDeg), 1.0, 0.12) << seed;
+  }
+}
+
+TEST(PoseNoise, SeparatesPositionFromOrientation) {
+  const PoseNoise n = estimate(2e-5, 0.1 * sim::kDeg, 3, 200.0);
+  EXPECT_NEAR(n.position_std / 2e-5, 1.0, 0.12);
+  EXPECT_NEAR(n.orientation_std / (0.1 * sim::kDeg), 1.0, 0.12);
+}
+
+TEST(PoseNoise, ExactPosesGiveAlmostNothing) {
+  const PoseNoise n = estimate(0.0, 0.0, 1);
+  EXPECT_LT(n.position_std, 1e-6);  // the cubic's own misfit of the motion
+  EXPECT_LT(n.orientation_std, 1e-5);
+}
+
+TEST(PoseNoise, TooShortInputsGiveNoEstimate) {
+  std::vector<PoseMatrix> few(8);
+  for (std::size_t i = 0; i < few.size(); ++i) few[i].t = static_cast<double>(i);
+  EXPECT_EQ(estimate_pose_noise(std::vector<std::vector<PoseMatrix>>{few}).samples, 0u);
+}
+
+}  // namespace
+}  // namespace contactid

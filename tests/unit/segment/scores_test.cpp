@@ -1,0 +1,127 @@
+// The per-sample evidence: the residual covariance against Monte Carlo, and
+// the scores of the true state with the true parameters.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "contactid/segment/state_rows.hpp"
+#include "contactid/segment/state_scores.hpp"
+#include "peg_support.hpp"
+
+namespace contactid {
+namespace {
+
+sim::SimResult simulate_exact() {
+  sim::SimConfig c;
+  return sim::simulate(c);
+}
+
+TEST(ResidualCovariance, MatchesMonteCarloOfThePoseNoise) {
+  const auto sim = simulate_exact();
+  const StateModel c23 = test::c23_tangent();
+  const PoseMatrix pose = to_matrix(sim.exact.samples[sim.truth.segments[3].first_index + 40]);
+  ASSERT_EQ(sim.truth.segments[3].state, "c23");
+  const StateRows rows = state_rows(c23, std::span<const PoseMatrix>(&pose, 1));
+  // The true unknowns: the globals and this insertion's H2 and P3.
+  Eigen::VectorXd y(static_cast<Eigen::Index>(rows.unknowns.size()));
+  const auto& ins = sim.truth.insertions[0];
+  for (std::size_t j = 0; j < rows.unknowns.size(); ++j) {
+    const std::string& u = rows.unknowns[j];
+    const auto J = static_cast<Eigen::Index>(j);
+    if (u == "c2.x")
+      y(J) = ins.near_rim.x();
+    else if (u == "c2.y")
+      y(J) = ins.near_rim.y();
+    else if (u == "c3.x")
+      y(J) = ins.far_wall.x();
+    else if (u == "c3.y")
+      y(J) = ins.far_wall.y();
+    else
+      y(J) = test::truth(sim, u);
+  }
+  const PoseNoise noise{5e-5, 0.05 * sim::kDeg, 0};
+  const Eigen::MatrixXd C = residual_covariance(c23, pose, y, noise, rows.A.rows());
+  ASSERT_EQ(C.rows(), 4);
+
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n01;
+  const int trials = 20000;
+  Eigen::MatrixXd empirical = Eigen::MatrixXd::Zero(4, 4);
+  for (int k = 0; k < trials; ++k) {
+    PoseMatrix noisy = pose;
+    const Eigen::Vector3d w(n01(rng), n01(rng), n01(rng));
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(noise.orientation_std * w.norm(), w.normalized()).toRotationMatrix() *
+        pose.R();
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(noisy.rotation.data()) = R;
+    for (int a = 0; a < 3; ++a) noisy.position[a] += noise.position_std * n01(rng);
+    const StateRows r = state_rows(c23, std::span<const PoseMatrix>(&noisy, 1));
+    const Eigen::VectorXd e = r.b - r.A * y;
+    empirical += e * e.transpose() / trials;
+  }
+  // 20000 trials: about 1% relative error on the variances.
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(empirical(i, i) / C(i, i), 1.0, 0.05) << i;
+}
+
+TEST(LikelihoodScores, TrueStateWithTrueParametersScoresNearTheMaximum) {
+  sim::SimConfig c;
+  c.position_noise = 5e-5;
+  c.orientation_noise = 0.05 * sim::kDeg;
+  const auto sim = sim::simulate(c);
+  const auto poses = to_matrices(sim.trajectory);
+  const PoseNoise noise{c.position_noise, c.orientation_noise, 0};
+  std::map<std::string, double> globals;
+  for (const auto& [name, v] : sim.truth.parameters) globals[name] = v;
+  const ScoreSettings settings;
+  struct Case {
+    StateModel state;
+    std::string label;
+    double rows;
+  };
+  const std::vector<Case> cases = {{test::c1_tangent(), "c1", 1.0},
+                                   {test::c2_tangent(), "c2", 2.0},
+                                   {test::c23_tangent(), "c23", 4.0}};
+  for (const auto& [state, label, rows] : cases) {
+    const auto scores = likelihood_scores(state, poses, globals, noise, settings);
+    double inside = 0.0, outside = 0.0;
+    std::size_t n_in = 0, n_out = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (sim.trajectory.labels[i] == label) {
+        inside += scores.score[i];
+        ++n_in;
+      } else {
+        outside += scores.score[i];
+        ++n_out;
+      }
+    }
+    // In the state: log kappa - (1 - 1/kappa^2) E[e^2] / 2 per row, E[e^2] ~ 1.
+    const double expected = rows * (std::log(settings.outlier_scale) - 0.5);
+    EXPECT_NEAR(inside / n_in, expected, 0.25 * rows) << label;
+    EXPECT_LT(outside / n_out, 0.0) << label;
+  }
+}
+
+TEST(PaperScores, ExactDataPassTheAcceptanceInTheirOwnPhase) {
+  const auto sim = simulate_exact();
+  const auto poses = to_matrices(sim.exact);
+  const StateModel c2 = test::c2_tangent();
+  const auto scores = paper_scores(c2, poses, ScoreSettings{});
+  const auto& seg = sim.truth.segments[2];
+  ASSERT_EQ(seg.state, "c2");
+  for (std::size_t i = seg.first_index + 15; i + 15 <= seg.last_index; ++i) {
+    EXPECT_NEAR(scores.windows.r2[i], 1.0, 1e-9) << i;
+    EXPECT_TRUE(scores.windows.accepted[i]) << i;
+  }
+}
+
+TEST(AlignedWindow, StartsWhereTheAlignmentSays) {
+  EXPECT_EQ(aligned_window_start(50, 100, 30, WindowAlignment::centered), 35u);
+  EXPECT_EQ(aligned_window_start(50, 100, 30, WindowAlignment::trailing), 21u);
+  EXPECT_EQ(aligned_window_start(50, 100, 30, WindowAlignment::leading), 50u);
+  EXPECT_EQ(aligned_window_start(2, 100, 30, WindowAlignment::centered), 0u);
+  EXPECT_EQ(aligned_window_start(99, 100, 30, WindowAlignment::leading), 70u);
+}
+
+}  // namespace
+}  // namespace contactid
