@@ -37,6 +37,10 @@ add_subdirectory(registry)
 add_subdirectory(plugins)
 add_subdirectory(apps)
 
+# Install and export: `cmake --install` gives a package that outside projects
+# use with find_package(contactid) to build plugins (cmake/ContactidInstall.cmake).
+include(ContactidInstall)
+
 if(CONTACTID_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

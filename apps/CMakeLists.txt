@@ -1,2 +1,3 @@
 add_subdirectory(simulate)
 add_subdirectory(estimate)
+add_subdirectory(cylinder_corner_sim)

@@ -1,2 +1,3 @@
 add_subdirectory(peg_in_hole)
 add_subdirectory(motion)
+add_subdirectory(cylinder_corner)

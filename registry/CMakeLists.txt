@@ -12,4 +12,7 @@ target_include_directories(contactid_registry PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(contactid_registry PUBLIC contactid_core PRIVATE ${CMAKE_DL_LIBS})
 contactid_warnings(contactid_registry)
-install(TARGETS contactid_registry LIBRARY DESTINATION lib)
+# Installed as contactid::registry (cmake/ContactidInstall.cmake).
+set_target_properties(contactid_registry PROPERTIES EXPORT_NAME registry INSTALL_RPATH "\$ORIGIN")
+install(TARGETS contactid_registry EXPORT contactidTargets LIBRARY DESTINATION lib)
+install(DIRECTORY include/ DESTINATION include)

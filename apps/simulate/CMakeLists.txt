@@ -19,4 +19,6 @@ target_link_libraries(contactid_simulate PRIVATE contactid_pegsim Boost::program
 target_compile_definitions(contactid_simulate PRIVATE
   CONTACTID_VERSION="${PROJECT_VERSION}")
 contactid_warnings(contactid_simulate)
+# Installed in <prefix>/bin; finds libcontactid_core.so in <prefix>/lib.
+set_target_properties(contactid_simulate PROPERTIES INSTALL_RPATH "\$ORIGIN/../lib")
 install(TARGETS contactid_simulate RUNTIME DESTINATION bin)
