@@ -12,7 +12,8 @@ CONTACTID_PACKAGES=(
   libboost-dev libboost-program-options-dev
   libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3
+  clang libclang-rt-14-dev
+  python3 python3-matplotlib python3-yaml
 )
 
 contactid_install_missing() {

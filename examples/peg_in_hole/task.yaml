@@ -35,8 +35,8 @@ segmentation:                   # which state each sample is in (docs/segmentati
   window: 30                    # samples (paper: 30)
   alignment: centered           # centered | trailing | leading
   min_segment_samples: 10       # no run of a state is shorter
-  switch_penalty: 10.0          # log-likelihood cost of a change of state
-  outlier_scale: 10.0           # spread of residuals no contact explains, in noise stds
+  switch_penalty: 50.0          # log-likelihood cost of a change of state
+  outlier_scale: 3.0            # spread of residuals no contact explains, in noise stds
   residual_cap: 25.0            # cap on a row's squared normalised residual (outliers)
   max_iterations: 10            # segmentation-estimation rounds
   r2_threshold: 0.99            # paper method: R^2 acceptance (paper: 0.99)

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "contactid/app/exit_codes.hpp"
+#include "contactid/app/report_launch.hpp"
 #include "contactid/app/result_output.hpp"
 #include "contactid/app/segmentation_output.hpp"
 #include "contactid/app/task_binding.hpp"
@@ -27,6 +28,7 @@ struct Options {
   std::string segmentation;
   std::vector<std::string> plugin_dirs;
   std::string truth;
+  std::string report;  ///< folder for contactid-report, empty: none
   bool use_labels = false;
   bool list_plugins = false;
 };
@@ -89,6 +91,9 @@ int run(const Options& opt) {
   if (outcome) app::print_segmentation_summary(std::cout, *outcome, agreement, contacts);
   std::cout << "wrote " << opt.output
             << (opt.segmentation.empty() ? "" : " and " + opt.segmentation) << '\n';
+  if (!opt.report.empty() && !app::launch_report({opt.report, opt.output, opt.segmentation,
+                                                  opt.inputs, opt.task, opt.truth}))
+    return app::kReportFailed;
   if (result.parameters.empty()) {
     std::cerr << "contactid-estimate: not identifiable: no parameter is determined by the data\n";
     return app::kNotIdentifiable;
@@ -104,8 +109,10 @@ int main(int argc, char** argv) {
   po::options_description desc(
       "Usage: contactid-estimate --task TASK.yaml --input POSES.csv [--input MORE.csv ...]\n"
       "                          --output RESULT.json [--segmentation SEG.csv] [--plugins DIR]\n"
+      "                          [--truth TRUTH.json] [--report DIR]\n"
       "Exit codes: 0 ok, 2 usage, 3 bad input data, 4 bad task config, 5 not identifiable,\n"
-      "            6 plugin error, 7 mode not available, 1 internal error.\nOptions");
+      "            6 plugin error, 7 mode not available, 8 report failed (after the outputs\n"
+      "            are written), 1 internal error.\nOptions");
   desc.add_options()("help,h", "print this help and exit")("version", "print the version and exit")(
       "task", po::value(&opt.task), "task network (YAML)")(
       "input", po::value(&opt.inputs)->composing(),
@@ -118,6 +125,9 @@ int main(int argc, char** argv) {
       "segment by the input's label column instead of automatically (without it, the\n"
       "segmentation is automatic and, when every input has a label column, compared with it)")(
       "truth", po::value(&opt.truth), "truth JSON to print beside the estimates")(
+      "report", po::value(&opt.report),
+      "folder to write the figures and index.html into (contactid-report; SEG.csv goes "
+      "there too when --segmentation is not given)")(
       "list-plugins", po::bool_switch(&opt.list_plugins),
       "list the plugins found, from where, and those refused, then exit")(
       "config", po::value(&config_file), "file of option=value lines (same names as above)");
@@ -157,6 +167,8 @@ int main(int argc, char** argv) {
     return app::kUsageError;
   }
   try {
+    if (!opt.report.empty() && opt.segmentation.empty())
+      opt.segmentation = app::report_segmentation_path(opt.report);
     return run(opt);
   } catch (const InputError& e) {
     std::cerr << "contactid-estimate: bad input: " << e.what() << '\n';

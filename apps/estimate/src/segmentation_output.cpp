@@ -72,7 +72,9 @@ json segmentation_json(const SegmentationOutcome& outcome, SegmentationMethod me
                        const std::set<std::string>& contacts, std::size_t stride) {
   json iterations = json::array();
   for (const auto& it : outcome.iterations)
-    iterations.push_back({{"changed_samples", it.changed_samples}, {"fixed", it.fixed}});
+    iterations.push_back({{"changed_samples", it.changed_samples},
+                          {"log_likelihood", number(it.log_likelihood)},
+                          {"fixed", it.fixed}});
   json seg = {{"method", std::string(to_string(method))},
               {"noise",
                {{"position_std", outcome.noise.position_std},
@@ -80,6 +82,8 @@ json segmentation_json(const SegmentationOutcome& outcome, SegmentationMethod me
                 {"estimated", outcome.noise_estimated}}},
               {"iterations", iterations},
               {"converged", outcome.converged},
+              {"cycled", outcome.cycled},
+              {"chosen_iteration", outcome.chosen_iteration},
               {"window_stride", stride},
               {"window_fits", window_fits(outcome, poses, std::max<std::size_t>(stride, 1))}};
   json out = {{"segmentation", seg}};
@@ -93,7 +97,10 @@ void print_segmentation_summary(std::ostream& out, const SegmentationOutcome& ou
   char line[256];
   std::snprintf(line, sizeof line,
                 "automatic segmentation: %zu iteration(s), %s; pose noise %.3g m, %.3g deg (%s)\n",
-                outcome.iterations.size(), outcome.converged ? "converged" : "not converged",
+                outcome.iterations.size(),
+                outcome.converged ? "converged"
+                : outcome.cycled  ? "cycling, the likeliest segmentation kept"
+                                  : "not converged, the likeliest segmentation kept",
                 outcome.noise.position_std,
                 outcome.noise.orientation_std * 180.0 / std::numbers::pi,
                 outcome.noise_estimated ? "estimated from the data" : "from the task config");

@@ -52,23 +52,30 @@ std::vector<Segment> runs(std::size_t input, const std::vector<PoseMatrix>& pose
 // final solution where it has one (pass 2 made its values consistent with
 // each other: c1 alone separates h from L poorly, so its L only fits its
 // data together with the h it was solved with), otherwise the best estimate.
-std::vector<std::map<std::string, double>> known_globals(const SegmentationSetup& setup,
-                                                         const EstimationResult& estimate) {
-  std::vector<std::map<std::string, double>> fixed(setup.states.size());
+std::vector<FixedValues> known_globals(const SegmentationSetup& setup,
+                                       const EstimationResult& estimate) {
+  std::vector<FixedValues> fixed(setup.states.size());
   for (std::size_t s = 0; s < setup.states.size(); ++s) {
     const StateModel& state = setup.states[s];
     const StateEstimate* own = nullptr;
     for (const auto& e : estimate.states)
       if (e.state == state.name && e.solution.identifiable) own = &e;
-    for (const auto& name : state.global_parameters()) {
+    const auto globals = state.global_parameters();
+    for (const auto& name : globals) {
       const int j = own ? own->solution.index_of(name) : -1;
       if (j >= 0) {
-        fixed[s][name] = own->solution.x(j);
+        fixed[s].values[name] = own->solution.x(j);
+        for (const auto& other : globals) {
+          const int k = own->solution.index_of(other);
+          if (k >= 0) fixed[s].covariance[name][other] = own->solution.covariance(j, k);
+        }
         continue;
       }
       const auto it = estimate.parameters.find(name);
-      if (it != estimate.parameters.end() && std::isfinite(it->second.value))
-        fixed[s][name] = it->second.value;
+      if (it != estimate.parameters.end() && std::isfinite(it->second.value)) {
+        fixed[s].values[name] = it->second.value;
+        fixed[s].covariance[name][name] = it->second.std * it->second.std;
+      }
     }
   }
   return fixed;
@@ -90,10 +97,10 @@ bool plausible(const EstimationOptions& options, const std::string& name, double
 // So each window of each state proposes its global parameters (a free fit),
 // and the proposal that explains the most evidence over all inputs (sum of
 // the positive sample scores with it fixed) is the state's start.
-std::vector<std::map<std::string, double>> initial_globals(
-    const SegmentationSetup& setup, const std::vector<std::vector<PoseMatrix>>& poses,
-    const PoseNoise& noise) {
-  std::vector<std::map<std::string, double>> fixed(setup.states.size());
+std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
+                                         const std::vector<std::vector<PoseMatrix>>& poses,
+                                         const PoseNoise& noise) {
+  std::vector<FixedValues> fixed(setup.states.size());
   std::size_t total = 0;
   for (const auto& p : poses) total += p.size();
   const std::size_t W = setup.scores.window;
@@ -113,12 +120,12 @@ std::vector<std::map<std::string, double>> initial_globals(
         const Solution sol = solve_system(
             build_state_system(state, std::span<const SegmentPoses>(&part, 1)), options);
         if (!sol.identifiable) continue;
-        std::map<std::string, double> proposal;
+        FixedValues proposal;
         bool ok = true;
         for (std::size_t g = 0; g < globals.size() && ok; ++g) {
           const double v = sol.x(static_cast<Eigen::Index>(g));
           ok = plausible(setup.estimation, globals[g], v);
-          proposal[globals[g]] = v;
+          proposal.values[globals[g]] = v;
         }
         if (!ok) continue;
         double support = 0.0;
@@ -180,13 +187,15 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   EstimationOptions inner = setup.estimation;
   inner.window = 0;  // per-window estimates only for the final report
 
-  std::vector<std::map<std::string, double>> fixed(S);
+  std::vector<FixedValues> fixed(S);
   if (!paper) fixed = initial_globals(setup, poses, out.noise);
-  std::vector<std::vector<std::string>> previous;
+  std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
+  double best_likelihood = -std::numeric_limits<double>::infinity();
   const std::size_t rounds = paper ? 1 : std::max<std::size_t>(setup.max_iterations, 1);
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<std::vector<std::string>> labels(poses.size());
     std::vector<std::map<std::string, WindowDiagnostics>> windows(poses.size());
+    SegmentationIteration it;
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const auto n = static_cast<Eigen::Index>(poses[k].size());
       Eigen::MatrixXd scores = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(S));
@@ -200,20 +209,37 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
             Eigen::Map<const Eigen::VectorXd>(sc.score.data(), n);
         windows[k][state.name] = std::move(sc.windows);
       }
-      for (std::size_t s : decode_states(scores, setup.network))
-        labels[k].push_back(setup.network.states[s]);
+      const std::vector<std::size_t> path = decode_states(scores, setup.network);
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        labels[k].push_back(setup.network.states[path[i]]);
+        it.log_likelihood +=
+            scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(path[i]));
+        if (i > 0 && path[i] != path[i - 1]) it.log_likelihood -= setup.network.switch_cost;
+      }
     }
-    SegmentationIteration it;
     for (std::size_t s = 0; s < S; ++s)
-      if (!fixed[s].empty()) it.fixed[setup.states[s].name] = fixed[s];
+      if (!fixed[s].values.empty()) it.fixed[setup.states[s].name] = fixed[s].values;
     for (std::size_t k = 0; k < labels.size(); ++k)
       for (std::size_t i = 0; i < labels[k].size(); ++i)
-        it.changed_samples += previous.empty() || previous[k][i] != labels[k][i];
+        it.changed_samples += history.empty() || history.back()[k][i] != labels[k][i];
     out.iterations.push_back(it);
-    out.states = labels;
-    out.windows = std::move(windows);
-    if (round > 0 && it.changed_samples == 0) {
+    // The first round's scores rest on proposals, not estimates: any later
+    // round is preferred to it.
+    const bool fixed_point = round > 0 && it.changed_samples == 0;
+    if (round <= 1 || fixed_point || it.log_likelihood > best_likelihood) {
+      best_likelihood = it.log_likelihood;
+      out.chosen_iteration = round;
+      out.states = labels;
+      out.windows = std::move(windows);
+    }
+    if (fixed_point) {
       out.converged = true;
+      break;
+    }
+    // Back to a segmentation of two or more rounds ago: the loop cycles and
+    // the likeliest segmentation seen is kept.
+    if (std::find(history.begin(), history.end(), labels) != history.end()) {
+      out.cycled = true;
       break;
     }
     if (paper || round + 1 == rounds) break;
@@ -223,7 +249,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
       segments.insert(segments.end(), r.begin(), r.end());
     }
     fixed = known_globals(setup, estimate_segments(setup.states, poses, segments, inner));
-    previous = std::move(labels);
+    history.push_back(std::move(labels));
   }
   out.converged = out.converged || paper;
   for (std::size_t k = 0; k < out.states.size(); ++k) {

@@ -142,7 +142,7 @@ std::size_t aligned_window_start(std::size_t i, std::size_t n, std::size_t windo
 }
 
 StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatrix> poses,
-                              const std::map<std::string, double>& fixed, const PoseNoise& noise,
+                              const FixedValues& fixed, const PoseNoise& noise,
                               const ScoreSettings& settings) {
   const std::size_t n = poses.size();
   StateScores out = empty_scores(n);
@@ -155,8 +155,19 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   const std::size_t starts = n - W + 1;
 
   const StateRows rows = state_rows(state, poses);
-  const Columns cols = split_columns(rows.unknowns, fixed);
-  const Eigen::VectorXd b = rows.b - columns_of(rows.A, cols.fixed) * cols.fixed_values;
+  const Columns cols = split_columns(rows.unknowns, fixed.values);
+  const Eigen::MatrixXd A_fixed = columns_of(rows.A, cols.fixed);
+  const Eigen::VectorXd b = rows.b - A_fixed * cols.fixed_values;
+  const auto nf = static_cast<Eigen::Index>(cols.fixed.size());
+  Eigen::MatrixXd C_fixed = Eigen::MatrixXd::Zero(nf, nf);
+  for (Eigen::Index a = 0; a < nf; ++a)
+    for (Eigen::Index c = 0; c < nf; ++c) {
+      const auto row =
+          fixed.covariance.find(rows.unknowns[static_cast<std::size_t>(cols.fixed[a])]);
+      if (row == fixed.covariance.end()) continue;
+      const auto it = row->second.find(rows.unknowns[static_cast<std::size_t>(cols.fixed[c])]);
+      if (it != row->second.end()) C_fixed(a, c) = it->second;
+    }
   const Eigen::MatrixXd A = columns_of(rows.A, cols.free);
   auto block_rows = [&](std::size_t first, std::size_t count) {
     return std::pair<Eigen::Index, Eigen::Index>{rows.offset[first],
@@ -179,7 +190,23 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     reference[j] = fit_block(A.middleRows(r0, m), b.segment(r0, m)).x;
   }
 
-  Eigen::MatrixXd Aw = A;
+  // The fixed values may move within their uncertainty: their deviations
+  // are unknowns of every window too, each tied to zero by a prior row
+  // L^-1 d = 0 (C_f = L L^T). Their error is shared by all samples, so it
+  // belongs in the fit, not in each sample's noise.
+  Eigen::MatrixXd prior;
+  if (nf > 0) {
+    Eigen::LLT<Eigen::MatrixXd> llt(C_fixed);
+    if (llt.info() == Eigen::Success && C_fixed.diagonal().minCoeff() > 0.0) {
+      prior = Eigen::MatrixXd::Zero(nf, A.cols() + nf);
+      prior.rightCols(nf) = llt.matrixL().solve(Eigen::MatrixXd::Identity(nf, nf));
+    }
+  }
+  const Eigen::Index np = prior.rows();
+  Eigen::MatrixXd A_ext(A.rows(), A.cols() + np);
+  A_ext.leftCols(A.cols()) = A;
+  if (np > 0) A_ext.rightCols(np) = A_fixed;
+  Eigen::MatrixXd Aw = A_ext;
   Eigen::VectorXd bw = b;
   std::vector<unsigned char> usable(n, 0);
   std::vector<Eigen::Index> usable_rows(n + 1, 0);  // prefix sums
@@ -194,7 +221,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
       if (C.size() > 0) llt.compute(C);
       ok = C.size() > 0 && llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0;
       if (ok) {
-        Aw.middleRows(r0, m) = llt.matrixL().solve(A.middleRows(r0, m));
+        Aw.middleRows(r0, m) = llt.matrixL().solve(A_ext.middleRows(r0, m));
         bw.segment(r0, m) = llt.matrixL().solve(b.segment(r0, m));
         ok = Aw.middleRows(r0, m).allFinite() && bw.segment(r0, m).allFinite();
       }
@@ -212,8 +239,16 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   std::vector<double> inflation(starts, 1.0);
   for (std::size_t j = 0; j < starts; ++j) {
     const auto [r0, m] = block_rows(j, W);
-    fits[j] = fit_block(Aw.middleRows(r0, m), bw.segment(r0, m));
-    const double used = static_cast<double>(usable_rows[j + W] - usable_rows[j]);
+    if (np > 0) {
+      Eigen::MatrixXd Ab(m + np, Aw.cols());
+      Ab << Aw.middleRows(r0, m), prior;
+      Eigen::VectorXd bb(m + np);
+      bb << bw.segment(r0, m), Eigen::VectorXd::Zero(np);
+      fits[j] = fit_block(Ab, bb);
+    } else {
+      fits[j] = fit_block(Aw.middleRows(r0, m), bw.segment(r0, m));
+    }
+    const double used = static_cast<double>(usable_rows[j + W] - usable_rows[j] + np);
     const double dof = used - static_cast<double>(fits[j].rank);
     if (dof > 0.0) {
       per_dof[j] = fits[j].chi2 / dof;
@@ -229,8 +264,9 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
       out.windows.residual_std[i] = std::sqrt(per_dof[a]);
       out.windows.condition[i] = fits[a].condition;
       out.windows.accepted[i] = fits[a].chi2 <= chi2_quantile(dof, kAcceptanceZ);
-      out.windows.r2[i] = centred_r2_of(
-          b.segment(r0, m), b.segment(r0, m) - A.middleRows(r0, m) * fits[a].x, rows.row_kind, r0);
+      out.windows.r2[i] =
+          centred_r2_of(b.segment(r0, m), b.segment(r0, m) - A_ext.middleRows(r0, m) * fits[a].x,
+                        rows.row_kind, r0);
     }
     if (!usable[i]) {
       out.score[i] = worst_sample;

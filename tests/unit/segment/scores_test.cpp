@@ -71,8 +71,8 @@ TEST(LikelihoodScores, TrueStateWithTrueParametersScoresNearTheMaximum) {
   const auto sim = sim::simulate(c);
   const auto poses = to_matrices(sim.trajectory);
   const PoseNoise noise{c.position_noise, c.orientation_noise, 0};
-  std::map<std::string, double> globals;
-  for (const auto& [name, v] : sim.truth.parameters) globals[name] = v;
+  FixedValues globals;
+  for (const auto& [name, v] : sim.truth.parameters) globals.values[name] = v;
   const ScoreSettings settings;
   struct Case {
     StateModel state;
@@ -96,7 +96,8 @@ TEST(LikelihoodScores, TrueStateWithTrueParametersScoresNearTheMaximum) {
       }
     }
     // In the state: log kappa - (1 - 1/kappa^2) E[e^2] / 2 per row, E[e^2] ~ 1.
-    const double expected = rows * (std::log(settings.outlier_scale) - 0.5);
+    const double kappa = settings.outlier_scale;
+    const double expected = rows * (std::log(kappa) - 0.5 * (1.0 - 1.0 / (kappa * kappa)));
     EXPECT_NEAR(inside / n_in, expected, 0.25 * rows) << label;
     EXPECT_LT(outside / n_out, 0.0) << label;
   }

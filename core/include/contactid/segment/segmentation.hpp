@@ -40,6 +40,8 @@ SegmentationSetup segmentation_setup(const TaskConfig& task, std::vector<StateMo
 
 struct SegmentationIteration {
   std::size_t changed_samples = 0;  ///< against the previous iteration (all samples for the first)
+  /// Of the decoded segmentation: sum of its scores minus the switch costs.
+  double log_likelihood = 0.0;
   /// Per state, the global parameters held fixed while scoring.
   std::map<std::string, std::map<std::string, double>> fixed;
 };
@@ -50,7 +52,12 @@ struct SegmentationOutcome {
   /// Per input, per contact state: the final scoring's aligned windows.
   std::vector<std::map<std::string, WindowDiagnostics>> windows;
   std::vector<SegmentationIteration> iterations;
-  bool converged = false;
+  bool converged = false;  ///< the last iteration changed nothing
+  /// The loop came back to an earlier segmentation; `states` is then the
+  /// likeliest one seen (log_likelihood), as it is after max_iterations
+  /// without convergence. When converged, `states` is the fixed point.
+  bool cycled = false;
+  std::size_t chosen_iteration = 0;  ///< the iteration `states` comes from
   PoseNoise noise;
   bool noise_estimated = false;
   EstimationResult estimate;  ///< two-pass estimate on the final segmentation

@@ -18,7 +18,7 @@ struct DecoderNetwork {
   std::vector<std::vector<unsigned char>> allowed;
   std::size_t initial = 0;       ///< the state a trial starts in
   std::size_t min_duration = 1;  ///< samples per run, >= 1
-  double switch_cost = 10.0;     ///< subtracted per change of state (a dwell-time prior)
+  double switch_cost = 50.0;     ///< subtracted per change of state (a dwell-time prior)
   double initial_cost = 10.0;    ///< subtracted when a trial starts elsewhere than `initial`
 };
 

@@ -35,8 +35,8 @@ namespace contactid {
 struct ScoreSettings {
   std::size_t window = 30;
   WindowAlignment alignment = WindowAlignment::centered;
-  double outlier_scale = 10.0;  ///< kappa: spread of unexplained residuals, in noise stds
-  double residual_cap = 25.0;   ///< cap on e^2 per row
+  double outlier_scale = 3.0;  ///< kappa: spread of unexplained residuals, in noise stds
+  double residual_cap = 25.0;  ///< cap on e^2 per row
   // paper method
   double r2_threshold = 0.99;
   double condition_limit = 1e4;
@@ -58,10 +58,19 @@ struct StateScores {
   WindowDiagnostics windows;
 };
 
+/// Values held fixed while scoring, with their covariance by name pair
+/// (missing pairs are 0): the rows' covariance then includes what the
+/// values' own uncertainty does to them, A_f C_f A_f^T, so that an estimate
+/// known to +-0.4 mm is not taken as exact.
+struct FixedValues {
+  std::map<std::string, double> values;
+  std::map<std::string, std::map<std::string, double>> covariance;
+};
+
 /// Likelihood scores. Unknowns named in `fixed` take those values; the rest
 /// are fitted per window.
 StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatrix> poses,
-                              const std::map<std::string, double>& fixed, const PoseNoise& noise,
+                              const FixedValues& fixed, const PoseNoise& noise,
                               const ScoreSettings& settings);
 
 /// The paper's acceptance test per aligned window.

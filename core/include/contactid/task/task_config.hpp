@@ -88,8 +88,8 @@ struct SegmentationSettings {
   double condition_limit = 1.0e4;  ///< paper: ... and its column-scaled condition number <= this
   FitMethod estimator = FitMethod::tls;  ///< paper: the window fit
   std::size_t min_segment_samples = 10;  ///< no run of a state is shorter, >= 1
-  double switch_penalty = 10.0;          ///< log-likelihood cost of a change of state, >= 0
-  double outlier_scale = 10.0;           ///< spread of unexplained residuals in noise stds, > 1
+  double switch_penalty = 50.0;          ///< log-likelihood cost of a change of state, >= 0
+  double outlier_scale = 3.0;            ///< spread of unexplained residuals in noise stds, > 1
   double residual_cap = 25.0;            ///< cap on a row's squared normalised residual, > 0
   std::size_t max_iterations = 10;       ///< segmentation-estimation rounds, >= 1
 };
