@@ -8,28 +8,26 @@
 #include <ostream>
 
 #include "contactid/errors.hpp"
+#include "json_number.hpp"
 
 namespace contactid::app {
 namespace {
 
 using nlohmann::json;
 
-// JSON has no NaN or Inf; a value that is not finite is written as null.
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
 json solution_json(const StateEstimate& s) {
   json j;
   j["state"] = s.state;
   j["segments"] = s.segments;
   j["identifiable"] = s.solution.identifiable;
-  j["r2"] = number(s.solution.r2);
-  j["condition_number"] = number(s.solution.condition_number);
-  j["residual_std"] = number(s.solution.residual_std);
+  j["r2"] = json_number(s.solution.r2);
+  j["condition_number"] = json_number(s.solution.condition_number);
+  j["residual_std"] = json_number(s.solution.residual_std);
   j["rows"] = s.solution.rows;
   j["fixed_from_other_states"] = s.fixed;
   j["first_pass"] = {{"identifiable", s.first_pass.identifiable},
                      {"reason", s.first_pass.reason},
-                     {"condition_number", number(s.first_pass.condition_number)},
+                     {"condition_number", json_number(s.first_pass.condition_number)},
                      {"unidentifiable_directions", s.first_pass.unidentifiable}};
   j["samples"] = s.solution.samples;
   if (!s.solution.identifiable) {
@@ -41,7 +39,7 @@ json solution_json(const StateEstimate& s) {
   json unknowns = json::object();
   for (std::size_t i = 0; i < s.solution.unknowns.size(); ++i)
     unknowns[s.solution.unknowns[i]] = {{"value", s.solution.x(static_cast<Eigen::Index>(i))},
-                                        {"std", number(s.solution.std_of(i))}};
+                                        {"std", json_number(s.solution.std_of(i))}};
   j["unknowns"] = unknowns;
   json derived = json::array();
   for (const auto& d : s.derived)
@@ -49,7 +47,7 @@ json solution_json(const StateEstimate& s) {
                        {"contact", d.contact},
                        {"segment", s.segments.at(d.segment)},
                        {"value", d.value},
-                       {"std", number(d.std)}});
+                       {"std", json_number(d.std)}});
   j["derived"] = derived;
   return j;
 }
@@ -61,7 +59,7 @@ std::string result_json(const EstimationResult& r, const std::vector<Trajectory>
   json j;
   json params = json::object();
   for (const auto& [name, p] : r.parameters)
-    params[name] = {{"value", p.value}, {"std", number(p.std)}, {"source", p.source}};
+    params[name] = {{"value", p.value}, {"std", json_number(p.std)}, {"source", p.source}};
   j["parameters"] = params;
 
   json segs = json::array();
@@ -79,7 +77,8 @@ std::string result_json(const EstimationResult& r, const std::vector<Trajectory>
     rim.push_back({p.point.x(), p.point.y()});
     rim_detail.push_back(
         {{"point", {p.point.x(), p.point.y()}},
-         {"std", {number(std::sqrt(p.covariance(0, 0))), number(std::sqrt(p.covariance(1, 1)))}},
+         {"std",
+          {json_number(std::sqrt(p.covariance(0, 0))), json_number(std::sqrt(p.covariance(1, 1)))}},
          {"state", p.state},
          {"contact", p.contact},
          {"segment", p.segment},
@@ -96,8 +95,16 @@ std::string result_json(const EstimationResult& r, const std::vector<Trajectory>
         {"method", c.method},
         {"points", c.points},
         {"center_std",
-         {number(std::sqrt(c.covariance(0, 0))), number(std::sqrt(c.covariance(1, 1)))}},
-        {"radius_std", number(std::sqrt(c.covariance(2, 2)))}};
+         {json_number(std::sqrt(c.covariance(0, 0))), json_number(std::sqrt(c.covariance(1, 1)))}},
+        {"radius_std", json_number(std::sqrt(c.covariance(2, 2)))},
+        // of (center x, center y, radius), m^2: the centre's stds are correlated
+        {"covariance",
+         {{json_number(c.covariance(0, 0)), json_number(c.covariance(0, 1)),
+           json_number(c.covariance(0, 2))},
+          {json_number(c.covariance(1, 0)), json_number(c.covariance(1, 1)),
+           json_number(c.covariance(1, 2))},
+          {json_number(c.covariance(2, 0)), json_number(c.covariance(2, 1)),
+           json_number(c.covariance(2, 2))}}}};
   } else {
     j["circle_fit"] = nullptr;
   }
@@ -108,14 +115,14 @@ std::string result_json(const EstimationResult& r, const std::vector<Trajectory>
 
   json windows = json::array();
   for (const auto& w : r.windows) {
-    json wj{{"state", w.state},   {"segment", w.segment},
-            {"t", w.t_center},    {"identifiable", w.identifiable},
-            {"r2", number(w.r2)}, {"condition_number", number(w.condition_number)}};
+    json wj{{"state", w.state},        {"segment", w.segment},
+            {"t", w.t_center},         {"identifiable", w.identifiable},
+            {"r2", json_number(w.r2)}, {"condition_number", json_number(w.condition_number)}};
     if (w.identifiable) {
       json est = json::object();
       for (std::size_t i = 0; i < w.unknowns.size(); ++i)
-        est[w.unknowns[i]] = {number(w.value(static_cast<Eigen::Index>(i))),
-                              number(w.std(static_cast<Eigen::Index>(i)))};
+        est[w.unknowns[i]] = {json_number(w.value(static_cast<Eigen::Index>(i))),
+                              json_number(w.std(static_cast<Eigen::Index>(i)))};
       wj["estimates"] = est;  // name: [value, std]
     }
     windows.push_back(wj);

@@ -5,12 +5,12 @@
 #include <numbers>
 #include <ostream>
 
+#include "json_number.hpp"
+
 namespace contactid::app {
 namespace {
 
 using nlohmann::json;
-
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json window_fits(const SegmentationOutcome& outcome,
                  const std::vector<std::vector<PoseMatrix>>& poses, std::size_t stride) {
@@ -22,9 +22,9 @@ json window_fits(const SegmentationOutcome& outcome,
            acc = json::array();
       for (std::size_t i = 0; i < w.r2.size(); i += stride) {
         t.push_back(poses[k][i].t);
-        r2.push_back(number(w.r2[i]));
-        cond.push_back(number(w.condition[i]));
-        rs.push_back(number(w.residual_std[i]));
+        r2.push_back(json_number(w.r2[i]));
+        cond.push_back(json_number(w.condition[i]));
+        rs.push_back(json_number(w.residual_std[i]));
         acc.push_back(static_cast<bool>(w.accepted[i]));
       }
       states[state] = {{"t", t},
@@ -73,7 +73,7 @@ json segmentation_json(const SegmentationOutcome& outcome, SegmentationMethod me
   json iterations = json::array();
   for (const auto& it : outcome.iterations)
     iterations.push_back({{"changed_samples", it.changed_samples},
-                          {"log_likelihood", number(it.log_likelihood)},
+                          {"log_likelihood", json_number(it.log_likelihood)},
                           {"fixed", it.fixed}});
   json seg = {{"method", std::string(to_string(method))},
               {"noise",
