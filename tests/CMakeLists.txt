@@ -30,3 +30,11 @@ endforeach()
 if(CONTACTID_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# libFuzzer targets (tests/fuzz): Clang only; scripts/test --fuzz builds them.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  option(CONTACTID_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz" ON)
+endif()
+if(CONTACTID_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -2,9 +2,29 @@
 
 #include <map>
 
+#include "contactid/errors.hpp"
+
 namespace contactid::app {
 
+namespace {
+
+// A plugin the task needs that the registry refused (missing symbol, wrong
+// ABI, ...) is a plugin error with the registry's reason, not an "unknown
+// plugin" config error: the file is there, it is broken.
+void refuse_broken_plugins(const TaskConfig& task, const Registry& registry) {
+  for (const auto& name : task.plugins) {
+    if (registry.find(name)) continue;
+    for (const auto& r : registry.refused())
+      if (r.path.stem().string() == "contactid_plugin_" + name)
+        throw PluginError("plugin '" + name + "' (" + r.path.string() +
+                          ") was refused: " + r.reason);
+  }
+}
+
+}  // namespace
+
 std::vector<StateModel> bind_task(const TaskConfig& task, const Registry& registry) {
+  refuse_broken_plugins(task, registry);
   std::vector<std::string> known;
   for (const auto& p : registry.plugins()) known.push_back(p.name);
   check_task_plugins(

@@ -1,7 +1,13 @@
 #include "contactid/closure/bound_contact.hpp"
 
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <iomanip>
 #include <span>
+#include <sstream>
 
 #include "contactid/errors.hpp"
 
@@ -71,21 +77,107 @@ int null_space_basis(const Eigen::Matrix<double, 3, Eigen::Dynamic>& F, Eigen::M
   return 1;
 }
 
+// The buffers describe() fills, each followed by a guard of sentinel values,
+// so that a plugin writing more rows or columns than its descriptor declares
+// overwrites a guard (and is reported) instead of a neighbouring buffer, which
+// would give wrong rows silently, or the stack.
+class DescribeBuffers {
+ public:
+  static constexpr int kMaxColumns = 16;
+
+  DescribeBuffers(int P, int K) {
+    const int sizes[kSections] = {3, 3 * P, 3, 3 * P, 3 * K};
+    int at = 0;
+    for (int i = 0; i < kSections; ++i) {
+      begin_[i] = at;
+      end_[i] = at + sizes[i];
+      at = end_[i] + kGuard;
+    }
+    // Everything after the last buffer is guard too; the buffers arrive zeroed.
+    std::fill(storage_.begin(), storage_.end(), std::bit_cast<double>(kSentinel));
+    for (int i = 0; i < kSections; ++i)
+      std::fill(storage_.begin() + begin_[i], storage_.begin() + end_[i], 0.0);
+  }
+
+  ContactPointAffine affine() {
+    return ContactPointAffine{section(0), section(1), section(2), section(3), section(4)};
+  }
+
+  /// The name of the first buffer whose guard was written, or nullptr.
+  const char* overrun() const {
+    for (int i = 0; i < kSections; ++i) {
+      const int guard_end = i + 1 < kSections ? begin_[i + 1] : static_cast<int>(storage_.size());
+      for (int j = end_[i]; j < guard_end; ++j)
+        if (std::bit_cast<std::uint64_t>(storage_[j]) != kSentinel) return kNames[i];
+    }
+    return nullptr;
+  }
+
+  /// The name of the first buffer holding a NaN or infinity, or nullptr.
+  const char* non_finite() const {
+    for (int i = 0; i < kSections; ++i)
+      for (int j = begin_[i]; j < end_[i]; ++j)
+        if (!std::isfinite(storage_[j])) return kNames[i];
+    return nullptr;
+  }
+
+ private:
+  static constexpr int kSections = 5;
+  static constexpr int kGuard = 4;
+  // A quiet NaN with a payload no arithmetic produces.
+  static constexpr std::uint64_t kSentinel = 0x7ff8c0ffee15dead;
+  static constexpr const char* kNames[kSections] = {
+      "object_offset (c_g)", "object_parameters (B_g)", "env_offset (c_w)", "env_parameters (B_w)",
+      "coordinate_columns (G)"};
+
+  double* section(int i) { return storage_.data() + begin_[i]; }
+
+  std::array<double, 6 + 9 * kMaxColumns + 2 * kSections * kGuard> storage_;
+  int begin_[kSections] = {};
+  int end_[kSections] = {};
+};
+
+std::string plugin_at(const BoundContact& contact, const PoseMatrix& pose) {
+  std::ostringstream text;
+  text << std::setprecision(10) << "plugin '" << contact.descriptor().name << "' (contact '"
+       << contact.name << "') at the pose of t = " << pose.t;
+  return text.str();
+}
+
+// The ABI asks describe() to let no exception escape; one that does is
+// reported as the plugin's failure, not as an internal error of the core.
+bool call_describe(const BoundContact& contact, const PoseMatrix& pose,
+                   const ContactPointAffine& out) {
+  try {
+    return contact.model->describe(pose.view(), out);
+  } catch (const std::exception& e) {
+    throw PluginError(plugin_at(contact, pose) + ": describe() threw: " + e.what());
+  } catch (...) {
+    throw PluginError(plugin_at(contact, pose) + ": describe() threw a non-standard exception");
+  }
+}
+
 }  // namespace
 
 void contact_rows(const BoundContact& contact, const PoseMatrix& pose, ContactRows& rows) {
   const auto& d = contact.descriptor();
   const int P = static_cast<int>(d.parameter_count);
   const int K = static_cast<int>(d.coordinate_count);
-  // One zeroed scratch block per call; sizes are a handful of doubles.
-  double scratch[6 + 6 * 16 + 3 * 16] = {};
-  if (P > 16 || K > 16)
+  if (P > DescribeBuffers::kMaxColumns || K > DescribeBuffers::kMaxColumns)
     throw PluginError(std::string("plugin '") + d.name +
                       "' declares too many parameters or coordinates (max 16)");
-  ContactPointAffine out{scratch, scratch + 3, scratch + 3 + 3 * P, scratch + 6 + 3 * P,
-                         scratch + 6 + 6 * P};
+  DescribeBuffers buffers(P, K);
+  const ContactPointAffine out = buffers.affine();
   rows.count = 0;
-  if (!contact.model->describe(pose.view(), out)) return;
+  const bool defined = call_describe(contact, pose, out);
+  if (const char* overrun = buffers.overrun())
+    throw PluginError(plugin_at(contact, pose) + ": describe() wrote past the end of " + overrun +
+                      " (more rows or columns than the descriptor's " + std::to_string(P) +
+                      " parameters and " + std::to_string(K) + " coordinates)");
+  if (!defined) return;
+  if (const char* bad = buffers.non_finite())
+    throw PluginError(plugin_at(contact, pose) + ": describe() returned a non-finite value " +
+                      "(NaN or infinity) in " + bad);
 
   const Eigen::Matrix3d R = pose.R();
   const Eigen::Vector3d p = pose.p();

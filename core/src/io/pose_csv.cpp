@@ -73,9 +73,8 @@ CsvHeader parse_header(std::string_view line, const std::string& source, std::si
   return header;
 }
 
-}  // namespace
-
-Trajectory parse_pose_csv(std::string_view text, const std::string& source) {
+// The parser proper; its public wrapper adds the truncation note.
+Trajectory read_csv(std::string_view text, const std::string& source) {
   Trajectory trajectory;
   trajectory.source = source;
   detail::LineCursor lines(text);
@@ -130,6 +129,16 @@ Trajectory parse_pose_csv(std::string_view text, const std::string& source) {
 
   detail::require_samples(trajectory, "only a header, on line " + std::to_string(header_line));
   return trajectory;
+}
+
+}  // namespace
+
+Trajectory parse_pose_csv(std::string_view text, const std::string& source) {
+  try {
+    return read_csv(text, source);
+  } catch (const InputError& e) {
+    throw detail::note_if_truncated(e, text);
+  }
 }
 
 }  // namespace contactid::io

@@ -16,9 +16,8 @@ constexpr std::array<std::string_view, kTumFields> kTumNames = {"t",  "tx", "ty"
                                                                 "qx", "qy", "qz", "qw"};
 constexpr std::string_view kWhitespace = " \t\r\v\f";
 
-}  // namespace
-
-Trajectory parse_pose_tum(std::string_view text, const std::string& source) {
+// The parser proper; its public wrapper adds the truncation note.
+Trajectory read_tum(std::string_view text, const std::string& source) {
   Trajectory trajectory;
   trajectory.source = source;
   trajectory.samples.reserve(detail::count_lines(text));
@@ -65,6 +64,16 @@ Trajectory parse_pose_tum(std::string_view text, const std::string& source) {
 
   detail::require_samples(trajectory, any_content ? "only comments" : "empty file");
   return trajectory;
+}
+
+}  // namespace
+
+Trajectory parse_pose_tum(std::string_view text, const std::string& source) {
+  try {
+    return read_tum(text, source);
+  } catch (const InputError& e) {
+    throw detail::note_if_truncated(e, text);
+  }
 }
 
 }  // namespace contactid::io

@@ -55,6 +55,17 @@ bool LineCursor::next(std::string_view& line) {
   return true;
 }
 
+InputError note_if_truncated(const InputError& error, std::string_view text) {
+  text = strip_bom(text);
+  if (text.empty() || text.ends_with('\n')) return error;
+  const auto last_line = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+  if (error.line() != last_line) return error;
+  return InputError(error.file(), error.line(),
+                    error.reason() +
+                        " (this is the last line and no line break ends it: the file may have "
+                        "been cut short while being written)");
+}
+
 double parse_number(std::string_view field, std::string_view column, const std::string& source,
                     std::size_t line) {
   const std::string_view text = trim(field);

@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "contactid/errors.hpp"
+
 namespace contactid::io::detail {
 
 /// `text` without a leading UTF-8 byte-order mark.
@@ -39,6 +41,11 @@ class LineCursor {
   std::string_view rest_;
   std::size_t number_ = 0;
 };
+
+/// `error` with a note that its line may have been cut short, when that line
+/// is the last of `text` and no line break ends it (how a file cut off in the
+/// middle of a write ends); otherwise `error` as it is.
+InputError note_if_truncated(const InputError& error, std::string_view text);
 
 /// Converts the whole of `field` (surrounding spaces ignored, optional '+')
 /// to a finite double.

@@ -221,7 +221,8 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
       if (C.size() > 0) llt.compute(C);
       ok = C.size() > 0 && llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0;
       if (ok) {
-        Aw.middleRows(r0, m) = llt.matrixL().solve(A_ext.middleRows(r0, m));
+        // A state with every unknown fixed has no columns: nothing to whiten.
+        if (A_ext.cols() > 0) Aw.middleRows(r0, m) = llt.matrixL().solve(A_ext.middleRows(r0, m));
         bw.segment(r0, m) = llt.matrixL().solve(b.segment(r0, m));
         ok = Aw.middleRows(r0, m).allFinite() && bw.segment(r0, m).allFinite();
       }

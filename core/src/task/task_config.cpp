@@ -1,6 +1,9 @@
 // parse_task_config / load_task_config: YAML text to a checked TaskConfig.
 #include "contactid/task/task_config.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -16,6 +19,28 @@ const Spec* find_named(const std::vector<Spec>& specs, std::string_view name) {
     if (spec.name == name) return &spec;
   return nullptr;
 }
+
+// Counts documents without building them, remembering where the second starts.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  int count = 0;
+  std::size_t second_line = 0;  // 1-based
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++count == 2) second_line = mark.line < 0 ? 0 : static_cast<std::size_t>(mark.line) + 1;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 }  // namespace
 
@@ -55,9 +80,19 @@ const StateSpec* TaskConfig::find_state(std::string_view name) const {
 }
 
 TaskConfig parse_task_config(std::string_view yaml, const std::string& source) {
-  std::vector<YAML::Node> documents;
+  const std::string text(yaml);
+  YAML::Node root;
+  DocumentCounter counter;
   try {
-    documents = YAML::LoadAll(std::string(yaml));
+    // yaml-cpp 0.7 (Debian 12) YAML::LoadAll loops forever, allocating, on
+    // some malformed input such as a lone ',' (yaml-cpp#1040, fixed in 0.8):
+    // count the documents with the event parser, stopping at the second, and
+    // load only the first.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (counter.count < 2 && parser.HandleNextDocument(counter)) {
+    }
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     // Nothing after a syntax error can be trusted, so this one comes alone.
     const std::size_t line = e.mark.line < 0 ? 0 : static_cast<std::size_t>(e.mark.line) + 1;
@@ -68,11 +103,9 @@ TaskConfig parse_task_config(std::string_view yaml, const std::string& source) {
   config.source = source;
   task_detail::ProblemList problems(source);
   task_detail::Context ctx{problems, config.lines};
-  if (documents.size() > 1)
-    problems.error(
-        task_detail::node_line(documents[1]), "",
-        "a task file holds one YAML document, found " + std::to_string(documents.size()));
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  if (counter.count > 1)
+    problems.error(counter.second_line, "",
+                   "a task file holds one YAML document, found more than one");
   const task_detail::ReadStatus status = task_detail::read_task_sections(ctx, root, config);
   task_detail::check_network(problems, status, config);
   problems.throw_if_errors();

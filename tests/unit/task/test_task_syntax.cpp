@@ -113,7 +113,9 @@ TEST(TaskSyntax, DocumentMustBeAMapping) {
 
 TEST(TaskSyntax, OneDocumentOnly) {
   const auto f = parse_failure(example_text() + "---\ntask: other\n");
-  EXPECT_PROBLEM(f, line_with(example_text() + "---\n", "---") + 1, "one YAML document, found 2");
+  // The second document is reported where it starts, at its '---'.
+  EXPECT_PROBLEM(f, line_with(example_text() + "---\n", "---"),
+                 "one YAML document, found more than one");
 }
 
 TEST(TaskSyntax, WrongTypesOfNamesAndLists) {
@@ -139,6 +141,19 @@ TEST(TaskSyntax, RepeatedListItems) {
   const auto f = parse_failure(text);
   EXPECT_PROBLEM(f, line_with(text, "  c23: [c2"), "states.c23[2]: 'c2' is listed twice");
   EXPECT_PROBLEM(f, line_with(text, "plugins:"), "plugins[1]: 'c1_tangent' is listed twice");
+}
+
+}  // namespace
+}  // namespace contactid
+
+namespace contactid {
+namespace {
+
+// yaml-cpp 0.7's LoadAll never returns on a lone ',' (yaml-cpp#1040); the
+// loader must come back with an error instead (found by fuzz_task_config).
+TEST(TaskSyntax, MalformedYamlThatHangsLoadAllIsAnError) {
+  EXPECT_THROW(parse_task_config(",", "comma.yaml"), ConfigError);
+  EXPECT_THROW(parse_task_config("task: a\n---\ntask: b\n", "two.yaml"), ConfigError);
 }
 
 }  // namespace

@@ -1,0 +1,126 @@
+// Pose logs that contactid-estimate accepts although they are not clean:
+// gaps in t, quaternions off unit norm by recorder rounding, and position
+// outliers. Each must give an estimate whose reported std covers its error
+// (docs/reliability.md gives the measured figures).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "messy_log.hpp"
+
+namespace contactid::test {
+namespace {
+
+struct Outcome {
+  CommandRun run;
+  std::map<std::string, Estimate> estimates;
+};
+
+// Estimates `log` written to <folder>/<name>.csv; automatic segmentation
+// unless `use_labels`.
+Outcome estimate(const fs::path& folder, const std::string& name, const Trajectory& log,
+                 bool use_labels) {
+  const fs::path input = folder / (name + ".csv");
+  write_text(input, csv_text(log));
+  const fs::path result = folder / (name + ".json");
+  Outcome o{
+      run_estimate("--task " + quoted(kExampleDir / "task.yaml") + " --input " + quoted(input) +
+                       (use_labels ? " --use-labels" : "") + " --output " + quoted(result),
+                   folder),
+      {}};
+  if (o.run.code == 0) o.estimates = read_estimates(result);
+  return o;
+}
+
+// Every parameter of the task is estimated and within `k` of its own std of
+// the truth: the output may be less precise, never confidently wrong.
+void expect_covered(const Outcome& o, const std::map<std::string, double>& truth, double k) {
+  ASSERT_EQ(o.run.code, 0) << o.run.output;
+  for (const auto& [name, value] : truth) {
+    if (name == "clearance_ratio") continue;
+    const auto it = o.estimates.find(name);
+    if (it == o.estimates.end()) continue;  // not a parameter of the task
+    const double z = (it->second.value - value) / it->second.std;
+    EXPECT_LE(std::abs(z), k) << name << ": " << it->second.value << " +- " << it->second.std
+                              << ", truth " << value;
+  }
+  EXPECT_EQ(o.estimates.size(), 6u) << o.run.output;
+}
+
+// Shift of each estimate from the clean log's, in the clean log's std.
+void print_shift(const char* what, const Outcome& clean, const Outcome& messy) {
+  for (const auto& [name, c] : clean.estimates) {
+    const auto it = messy.estimates.find(name);
+    if (it == messy.estimates.end()) continue;
+    std::printf("%s: %s shift %+.2f clean std, std x %.2f\n", what, name.c_str(),
+                (it->second.value - c.value) / c.std, it->second.std / c.std);
+  }
+}
+
+// A gap of `seconds` cut out of the middle of every run labelled `label`.
+void cut_gaps(Trajectory& log, const std::string& label, double seconds) {
+  Trajectory kept;
+  kept.source = log.source;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    std::size_t begin = i, end = i;
+    while (end < log.size() && log.labels[end] == log.labels[begin]) ++end;
+    const double middle = 0.5 * (log.samples[begin].t + log.samples[end - 1].t);
+    for (std::size_t j = begin; j < end; ++j) {
+      if (log.labels[j] == label && std::abs(log.samples[j].t - middle) < 0.5 * seconds) continue;
+      kept.samples.push_back(log.samples[j]);
+      kept.labels.push_back(log.labels[j]);
+    }
+    i = end - 1;
+  }
+  log = std::move(kept);
+}
+
+TEST(ToleratedInput, GapsInTime) {
+  const fs::path folder = test_folder("messy_data");
+  const SimulatedLog sim = simulated_log();
+  Trajectory log = read_log(sim.poses);
+  const std::size_t before = log.size();
+  cut_gaps(log, "c1", 0.5);
+  cut_gaps(log, "c23", 0.5);
+  ASSERT_LT(log.size(), before - 100);
+  for (bool labels : {true, false}) {
+    SCOPED_TRACE(labels ? "labelled" : "automatic");
+    expect_covered(estimate(folder, labels ? "labelled" : "automatic", log, labels),
+                   read_truth(sim.truth), 3.0);
+  }
+}
+
+// Norms within kQuaternionNormTolerance of 1 are rounding: normalised on
+// reading, they give the clean log's estimate.
+TEST(ToleratedInput, NearUnitQuaternionsAreNormalised) {
+  const fs::path folder = test_folder("messy_data");
+  const Trajectory clean = read_log(simulated_log().poses);
+  Trajectory log = clean;
+  for (std::size_t i = 0; i < log.size(); ++i)
+    for (double& c : log.samples[i].q) c *= i % 2 ? 1.0 + 5e-4 : 1.0 - 5e-4;
+  const Outcome reference = estimate(folder, "clean", clean, true);
+  const Outcome scaled = estimate(folder, "scaled", log, true);
+  ASSERT_EQ(scaled.run.code, 0) << scaled.run.output;
+  ASSERT_EQ(reference.estimates.size(), scaled.estimates.size());
+  for (const auto& [name, e] : reference.estimates)
+    EXPECT_NEAR(scaled.estimates.at(name).value, e.value, 1e-6 * e.std) << name;
+}
+
+// 1% of the samples jump by 5 mm (tracker glitches). Seed 3 is the worst of
+// seeds 1-5 measured for docs/reliability.md.
+TEST(ToleratedInput, OnePercentOfFiveMillimetreOutliers) {
+  const fs::path folder = test_folder("messy_data");
+  const SimulatedLog sim = simulated_log(3);
+  const Trajectory clean = read_log(sim.poses);
+  Trajectory log = clean;
+  const auto moved = add_position_jumps(log, 0.01, 0.005, 3);
+  ASSERT_EQ(moved.size(), 15u);
+  const Outcome reference = estimate(folder, "clean", clean, false);
+  const Outcome messy = estimate(folder, "outliers", log, false);
+  print_shift("automatic", reference, messy);
+  expect_covered(messy, read_truth(sim.truth), 3.0);
+}
+
+}  // namespace
+}  // namespace contactid::test
