@@ -98,9 +98,9 @@ ParameterEstimate combine(const std::vector<DerivedRow>& rows, const Eigen::Matr
 // The bound `value` of parameter `name` violates, or nullopt.
 std::optional<std::string> implausible(const EstimationOptions& options, const std::string& name,
                                        double value) {
+  // A non-finite value is not offered anyway (offer() skips it).
+  if (!std::isfinite(value) || within_bounds(options, name, value)) return std::nullopt;
   const auto it = options.bounds.find(name);
-  if (it == options.bounds.end() || (value >= it->second.first && value <= it->second.second))
-    return std::nullopt;
   return name + " = " + std::to_string(value) + " outside its plausible range [" +
          std::to_string(it->second.first) + ", " + std::to_string(it->second.second) + "]";
 }
@@ -534,6 +534,12 @@ void fit_environment_circle(EstimationResult& result, const EstimationOptions& o
 }
 
 }  // namespace
+
+bool within_bounds(const EstimationOptions& options, const std::string& name, double value) {
+  const auto it = options.bounds.find(name);
+  return std::isfinite(value) &&
+         (it == options.bounds.end() || (value >= it->second.first && value <= it->second.second));
+}
 
 EstimationResult estimate_segments(const std::vector<StateModel>& states,
                                    const std::vector<std::vector<PoseMatrix>>& poses,

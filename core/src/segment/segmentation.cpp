@@ -84,12 +84,6 @@ std::vector<FixedValues> known_globals(const SegmentationSetup& setup,
 // At most this many hypotheses per state (windows spread evenly over the inputs).
 constexpr std::size_t kMaxHypotheses = 40;
 
-bool plausible(const EstimationOptions& options, const std::string& name, double value) {
-  const auto it = options.bounds.find(name);
-  return std::isfinite(value) &&
-         (it == options.bounds.end() || (value >= it->second.first && value <= it->second.second));
-}
-
 // The start of the loop. Windows of 30 samples do not tell the states apart
 // while the global parameters are free (each model fits most short motions;
 // DESIGN.md section 4), but the global parameters are shared by the whole
@@ -124,7 +118,7 @@ std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
         bool ok = true;
         for (std::size_t g = 0; g < globals.size() && ok; ++g) {
           const double v = sol.x(static_cast<Eigen::Index>(g));
-          ok = plausible(setup.estimation, globals[g], v);
+          ok = within_bounds(setup.estimation, globals[g], v);
           proposal.values[globals[g]] = v;
         }
         if (!ok) continue;

@@ -31,6 +31,9 @@ struct EstimationOptions {
   std::map<std::string, std::pair<double, double>> bounds;
 };
 
+/// True when `value` is finite and within the bounds of `name` (if it has any).
+bool within_bounds(const EstimationOptions& options, const std::string& name, double value);
+
 /// A quantity computed from a state's unknowns by its contact model (e.g.
 /// peg_radius = hypot(u, v)), with the std propagated to first order.
 struct DerivedEstimate {
