@@ -27,3 +27,6 @@ set_target_properties(contactid_plugin_api PROPERTIES EXPORT_NAME plugin_api INS
 set_target_properties(contactid_core PROPERTIES EXPORT_NAME core INSTALL_RPATH "\$ORIGIN")
 install(TARGETS contactid_plugin_api contactid_core EXPORT contactidTargets LIBRARY DESTINATION lib)
 install(DIRECTORY include/ DESTINATION include)
+
+# contactid_robot: joint-angle input through a URDF (core/robot/CMakeLists.txt).
+add_subdirectory(robot)

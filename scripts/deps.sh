@@ -11,6 +11,7 @@ CONTACTID_PACKAGES=(
   libeigen3-dev libceres-dev
   libboost-dev libboost-program-options-dev
   libyaml-cpp-dev nlohmann-json3-dev
+  liborocos-kdl-dev liburdfdom-dev libkdl-parser-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-yaml

@@ -13,9 +13,12 @@ target_include_directories(contactid_pegsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(contactid_pegsim PUBLIC contactid_core nlohmann_json::nlohmann_json)
 contactid_warnings(contactid_pegsim)
 
-add_executable(contactid_simulate main.cpp)
+# The joint-log output (--joint-output) lives in the executable, so that the
+# pegsim library the tests use needs no robot model.
+add_executable(contactid_simulate main.cpp src/joint_log_output.cpp)
 set_target_properties(contactid_simulate PROPERTIES OUTPUT_NAME contactid-simulate)
-target_link_libraries(contactid_simulate PRIVATE contactid_pegsim Boost::program_options)
+target_link_libraries(contactid_simulate PRIVATE contactid_pegsim contactid_robot
+  Boost::program_options)
 target_compile_definitions(contactid_simulate PRIVATE
   CONTACTID_VERSION="${PROJECT_VERSION}")
 contactid_warnings(contactid_simulate)

@@ -6,10 +6,14 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "contactid/errors.hpp"
 #include "contactid/io/pose_io.hpp"
+#include "contactid/sim/joint_log_output.hpp"
 #include "contactid/sim/simulate.hpp"
 
 namespace po = boost::program_options;
@@ -26,13 +30,94 @@ struct Cli {
   SimConfig config;
   std::string output;
   std::string truth;
+  std::string joint_output;  ///< joint log to write too; empty: none
+  contactid::sim::JointLogRequest joints;
 };
+
+// The joint-log options as typed, before they are checked and converted.
+struct RobotOptions {
+  std::string ik_seed, tool_xyz, tool_rpy;
+};
+
+/// "a,b,c" as numbers; nullopt unless every field is a finite number.
+std::optional<std::vector<double>> number_list(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  for (std::string field; std::getline(in, field, ',');) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(field, &used);
+      if (used != field.size() || !std::isfinite(v)) return std::nullopt;
+      values.push_back(v);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  if (values.empty()) return std::nullopt;
+  return values;
+}
 
 // Angles are typed in degrees; these hold them until they are converted.
 struct DegreeOptions {
   double tilt, rocking, heading, heading_step, c1_heading, c2_heading, c23_start, end_tilt;
   double wobble, retreat_tilt, spin;
 };
+
+po::options_description describe_robot(Cli& cli, RobotOptions& r) {
+  po::options_description robot(
+      "Joint log (inverse kinematics with KDL; W is the chain's base link, see "
+      "docs/robot-input.md)");
+  robot.add_options()("joint-output", po::value(&cli.joint_output)->value_name("JOINTS.csv"),
+                      "also write the insertion as a joint log (t, one column per joint, label)")(
+      "robot", po::value(&cli.joints.urdf)->value_name("ROBOT.urdf"), "URDF of the arm")(
+      "base", po::value(&cli.joints.base)->value_name("LINK"), "the chain's first link")(
+      "tool", po::value(&cli.joints.tool)->value_name("LINK"),
+      "the chain's last link (G = tool link moved by --tool-xyz/--tool-rpy)")(
+      "joint-noise", po::value(&cli.joints.joint_noise)->default_value(0.0),
+      "encoder noise std per joint, rad (m for prismatic joints)")(
+      "ik-seed", po::value(&r.ik_seed)->value_name("Q1,Q2,..."),
+      "joint values to start the first sample's IK from (rad); picks the arm's branch")(
+      "tool-xyz", po::value(&r.tool_xyz)->value_name("X,Y,Z"),
+      "G's origin in the tool link, m (as robot.tool_offset.xyz of the task)")(
+      "tool-rpy", po::value(&r.tool_rpy)->value_name("R,P,Y"),
+      "G's orientation in the tool link, rad, URDF roll-pitch-yaw (as robot.tool_offset.rpy)");
+  return robot;
+}
+
+/// Checks and converts the joint-log options; an error message, or empty.
+std::string apply_robot_options(Cli& cli, const RobotOptions& r) {
+  auto& j = cli.joints;
+  const bool any = !j.urdf.empty() || !j.base.empty() || !j.tool.empty() || !r.ik_seed.empty() ||
+                   !r.tool_xyz.empty() || !r.tool_rpy.empty() || j.joint_noise != 0.0;
+  if (cli.joint_output.empty())
+    return any ? "--robot, --base, --tool, --joint-noise, --ik-seed and --tool-xyz/rpy go with "
+                 "--joint-output JOINTS.csv"
+               : "";
+  if (j.urdf.empty() || j.base.empty() || j.tool.empty())
+    return "--joint-output needs --robot ROBOT.urdf --base LINK --tool LINK";
+  if (!(j.joint_noise >= 0.0) || !std::isfinite(j.joint_noise))
+    return "--joint-noise must be a finite std >= 0";
+  if (!r.ik_seed.empty()) {
+    const auto q = number_list(r.ik_seed);
+    if (!q) return "--ik-seed '" + r.ik_seed + "' is not a comma-separated list of numbers";
+    j.ik_seed = Eigen::Map<const Eigen::VectorXd>(q->data(), static_cast<Eigen::Index>(q->size()));
+  }
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
+  for (auto [text, name, out] :
+       {std::tuple{&r.tool_xyz, "--tool-xyz", &xyz}, std::tuple{&r.tool_rpy, "--tool-rpy", &rpy}}) {
+    if (text->empty()) continue;
+    const auto v = number_list(*text);
+    if (!v || v->size() != 3) return std::string(name) + " '" + *text + "' needs 3 numbers a,b,c";
+    *out = Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2]);
+  }
+  j.tool_offset = Eigen::Isometry3d::Identity();
+  j.tool_offset.translation() = xyz;
+  j.tool_offset.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                               .toRotationMatrix();
+  return "";
+}
 
 po::options_description describe(SimConfig& c, DegreeOptions& d, Cli& cli) {
   po::options_description io("Files");
@@ -126,7 +211,9 @@ int usage_error(const std::string& message) {
 std::optional<int> parse(int argc, char** argv, Cli& cli) {
   SimConfig& c = cli.config;
   DegreeOptions d{};
-  const po::options_description options = describe(c, d, cli);
+  RobotOptions robot_options;
+  po::options_description options = describe(c, d, cli);
+  options.add(describe_robot(cli, robot_options));
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, options), vm);
@@ -152,6 +239,8 @@ std::optional<int> parse(int argc, char** argv, Cli& cli) {
   if (vm.count("orientation-noise") && vm.count("orientation-noise-deg")) {
     return usage_error("give --orientation-noise or --orientation-noise-deg, not both");
   }
+  if (const std::string problem = apply_robot_options(cli, robot_options); !problem.empty())
+    return usage_error(problem);
   if (vm.count("hole-radius") && vm.count("clearance-ratio")) {
     return usage_error("give --hole-radius or --clearance-ratio, not both");
   }
@@ -211,9 +300,20 @@ int main(int argc, char** argv) {
     const bool truth_ok = write_file(cli.truth, "truth", [&](std::ostream& out) {
       out << contactid::sim::truth_to_json(result).dump(2) << "\n";
     });
-    return poses_ok && truth_ok ? 0 : kExitWriteFailed;
+    bool joints_ok = true;
+    if (!cli.joint_output.empty()) {
+      const auto log = contactid::sim::simulate_joint_log(result, cli.joints);
+      joints_ok = write_file(cli.joint_output, "joint log", [&](std::ostream& out) {
+        contactid::robot::write_joint_csv(out, log);
+      });
+    }
+    return poses_ok && truth_ok && joints_ok ? 0 : kExitWriteFailed;
   } catch (const contactid::ConfigError& e) {
     std::cerr << kProgram << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const contactid::InputError& e) {
+    // Only the joint log raises this: a pose the arm cannot reach.
+    std::cerr << kProgram << ": joint log: " << e.what() << "\n";
     return kExitUsage;
   }
 }

@@ -49,6 +49,8 @@ estimation:                     # estimates over whole segments, once they are k
   estimator: iv                 # ls | tls | iv; iv is consistent under orientation noise (docs/estimation.md)
   rank_tolerance: 1.0e-9        # relative, on unscaled singular values
   max_std: 1.0                  # metres; a direction with a larger std is not identifiable
+  outlier_threshold: 8          # noise stds; poses this far from the smooth motion through
+                                # their neighbours give no rows (0: off; docs/reliability.md)
   circle_fit:                   # fit a circle through the environment points labelled point_label
     point_label: rim
     center_x: hole_center_x

@@ -10,6 +10,7 @@
 #include "contactid/closure/state_system.hpp"
 #include "contactid/registry.hpp"
 #include "contactid/sim/simulate.hpp"
+#include "contactid/task/task_config.hpp"
 
 namespace contactid::test {
 
@@ -30,6 +31,20 @@ inline StateModel state(std::string name,
   StateModel s{std::move(name), {}};
   for (const auto& [n, m, mo] : cs) s.contacts.push_back(bind(n, m, mo));
   return s;
+}
+
+/// Every state of `task`, its contacts bound to the plugins the task names.
+inline std::vector<StateModel> task_states(const TaskConfig& task) {
+  std::vector<StateModel> states;
+  for (const auto& s : task.states) {
+    StateModel m{s.name, {}};
+    for (const auto& c : s.contacts) {
+      const ContactSpec* spec = task.find_contact(c);
+      m.contacts.push_back(bind(c, spec->model, spec->motion));
+    }
+    states.push_back(std::move(m));
+  }
+  return states;
 }
 
 inline StateModel c1_tangent() { return state("c1", {{"c1", "c1_tangent", "fixed_in_object"}}); }

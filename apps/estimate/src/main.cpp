@@ -4,8 +4,10 @@
 #include <boost/program_options.hpp>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 
 #include "contactid/app/exit_codes.hpp"
+#include "contactid/app/outlier_report.hpp"
 #include "contactid/app/report_launch.hpp"
 #include "contactid/app/result_output.hpp"
 #include "contactid/app/segmentation_output.hpp"
@@ -13,6 +15,7 @@
 #include "contactid/errors.hpp"
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/io/pose_io.hpp"
+#include "contactid/robot/joint_input.hpp"
 
 namespace po = boost::program_options;
 using namespace contactid;
@@ -29,9 +32,46 @@ struct Options {
   std::vector<std::string> plugin_dirs;
   std::string truth;
   std::string report;  ///< folder for contactid-report, empty: none
+  std::string robot;   ///< URDF: the inputs are joint logs (docs/robot-input.md)
+  std::string base;    ///< the chain's first link
+  std::string tool;    ///< the chain's last link
   bool use_labels = false;
   bool list_plugins = false;
 };
+
+/// The joint-input summary in RESULT.json (key "robot").
+nlohmann::json robot_json(const Options& opt, const robot::JointInputs& in, bool noise_used) {
+  nlohmann::json j = {{"urdf", opt.robot},
+                      {"base", opt.base},
+                      {"tool", opt.tool},
+                      {"joints", in.chain.joint_names()},
+                      {"limit_warnings", in.warnings}};
+  if (in.noise) {
+    const auto& n = *in.noise;
+    j["joint_noise"] = {{"position_std", n.isotropic.position_std},
+                        {"orientation_std", n.isotropic.orientation_std},
+                        {"position_std_range", {n.position_std_min, n.position_std_max}},
+                        {"orientation_std_range", {n.orientation_std_min, n.orientation_std_max}},
+                        {"position_anisotropy", n.position_anisotropy},
+                        {"used_by_pipeline", noise_used}};
+  }
+  return j;
+}
+
+/// Joint logs put through the forward kinematics into report-ready pose files.
+std::vector<std::string> write_report_poses(const Options& opt,
+                                            const std::vector<Trajectory>& inputs) {
+  std::vector<std::string> files;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const auto path =
+        std::filesystem::path(opt.report) / ("fk_poses_" + std::to_string(k) + ".csv");
+    std::ofstream out(path);
+    io::write_pose_csv(out, inputs[k]);
+    if (!out) throw InputError(path.string(), 0, "cannot write the forward-kinematics poses");
+    files.push_back(path.string());
+  }
+  return files;
+}
 
 int run(const Options& opt) {
   std::vector<std::filesystem::path> dirs(opt.plugin_dirs.begin(), opt.plugin_dirs.end());
@@ -40,14 +80,42 @@ int run(const Options& opt) {
     std::cout << format_plugin_list(registry);
     return app::kOk;
   }
-  const TaskConfig task = load_task_config(opt.task);
+  TaskConfig task = load_task_config(opt.task);
   for (const auto& w : task.warnings) std::cerr << "warning: " << w << '\n';
   const std::vector<StateModel> states = app::bind_task(task, registry);
 
   std::vector<Trajectory> inputs;
-  for (const auto& f : opt.inputs) inputs.push_back(io::read_pose_file(f));
+  std::optional<robot::JointInputs> joints;
+  bool noise_from_joints = false;
+  if (!opt.robot.empty()) {
+    joints = robot::read_joint_inputs(opt.robot, opt.base, opt.tool, opt.inputs, task);
+    for (const auto& w : joints->warnings) std::cerr << "warning: " << w << '\n';
+    inputs = joints->poses;
+    // From here on the pipeline sees poses and, when the task gives joint
+    // noise but no pose noise, the propagated noise as if it were configured.
+    const bool task_noise = task.noise.has_value();
+    task.noise = robot::pipeline_noise(task, *joints);
+    noise_from_joints = !task_noise && task.noise.has_value();
+    std::cout << "joint input: " << joints->chain.dof() << " joints, " << opt.base << " -> "
+              << opt.tool << " in " << opt.robot << '\n';
+    if (joints->noise)
+      std::cout << "joint noise propagated to the pose: " << joints->noise->isotropic.position_std
+                << " m, " << joints->noise->isotropic.orientation_std * 180.0 / std::numbers::pi
+                << " deg (RMS over the samples; position std " << joints->noise->position_std_min
+                << " to " << joints->noise->position_std_max << " m)"
+                << (task_noise          ? "; the task's noise: block is used instead"
+                    : noise_from_joints ? ""
+                                        : "; zero: the noise is estimated from the data")
+                << '\n';
+  } else {
+    if (task.robot)
+      std::cerr << "warning: " << task.source
+                << ": the robot: block is ignored: the inputs are poses (no --robot)\n";
+    for (const auto& f : opt.inputs) inputs.push_back(io::read_pose_file(f));
+  }
   std::vector<std::vector<PoseMatrix>> poses;
   for (const auto& t : inputs) poses.push_back(to_matrices(t));
+  const OutlierScreen screen = app::screen_inputs(task, inputs, poses, std::cerr);
   const EstimationOptions options = estimation_options(task);
 
   EstimationResult result;
@@ -72,6 +140,9 @@ int run(const Options& opt) {
                                    task.segmentation.window);
   }
 
+  extra["outliers"] = app::outliers_json(screen, inputs);
+  extra["time_gaps"] = app::time_gaps_json(inputs, std::cerr);
+  if (joints) extra["robot"] = robot_json(opt, *joints, noise_from_joints);
   const app::RunInfo info{opt.task, opt.inputs, opt.use_labels ? "labels" : "automatic"};
   {
     std::ofstream out(opt.output);
@@ -81,7 +152,10 @@ int run(const Options& opt) {
   if (!opt.segmentation.empty()) {
     std::ofstream out(opt.segmentation);
     if (!out) throw InputError(opt.segmentation, 0, "cannot write the segmentation file");
-    app::write_segmentation_csv(out, result, inputs);
+    // Automatic segmentation adds each sample's state probabilities.
+    app::PosteriorColumns posteriors;
+    if (outcome) posteriors = {outcome->posterior_states, &outcome->posteriors};
+    app::write_segmentation_csv(out, result, inputs, posteriors);
   }
   std::vector<std::string> order;
   for (const auto& p : task.parameters) order.push_back(p.name);
@@ -91,14 +165,32 @@ int run(const Options& opt) {
   if (outcome) app::print_segmentation_summary(std::cout, *outcome, agreement, contacts);
   std::cout << "wrote " << opt.output
             << (opt.segmentation.empty() ? "" : " and " + opt.segmentation) << '\n';
-  if (!opt.report.empty() && !app::launch_report({opt.report, opt.output, opt.segmentation,
-                                                  opt.inputs, opt.task, opt.truth}))
+  if (!opt.report.empty() &&
+      !app::launch_report({opt.report, opt.output, opt.segmentation,
+                           joints ? write_report_poses(opt, inputs) : opt.inputs, opt.task,
+                           opt.truth}))
     return app::kReportFailed;
   if (result.parameters.empty()) {
     std::cerr << "contactid-estimate: not identifiable: no parameter is determined by the data\n";
     return app::kNotIdentifiable;
   }
   return app::kOk;
+}
+
+/// Empty when --robot, --base, --tool and the inputs fit together.
+std::string robot_usage_problem(const Options& opt) {
+  if (!opt.robot.empty() && (opt.base.empty() || opt.tool.empty()))
+    return "--robot needs --base LINK and --tool LINK: the links of the URDF the chain runs "
+           "between";
+  if (opt.robot.empty() && (!opt.base.empty() || !opt.tool.empty()))
+    return "--base and --tool need --robot ROBOT.urdf";
+  if (opt.robot.empty())
+    for (const auto& f : opt.inputs)
+      if (robot::looks_like_joint_log(f))
+        return "'" + f +
+               "' has a t column but no pose columns (px ... qz): if it is a joint log, give "
+               "--robot ROBOT.urdf --base LINK --tool LINK";
+  return "";
 }
 
 }  // namespace
@@ -110,6 +202,7 @@ int main(int argc, char** argv) {
       "Usage: contactid-estimate --task TASK.yaml --input POSES.csv [--input MORE.csv ...]\n"
       "                          --output RESULT.json [--segmentation SEG.csv] [--plugins DIR]\n"
       "                          [--truth TRUTH.json] [--report DIR]\n"
+      "       joint logs: add --robot ROBOT.urdf --base LINK --tool LINK, --input JOINTS.csv\n"
       "Exit codes: 0 ok, 2 usage, 3 bad input data, 4 bad task config, 5 not identifiable,\n"
       "            6 plugin error, 7 mode not available, 8 report failed (after the outputs\n"
       "            are written), 1 internal error.\nOptions");
@@ -128,6 +221,12 @@ int main(int argc, char** argv) {
       "report", po::value(&opt.report),
       "folder to write the figures and index.html into (contactid-report; SEG.csv goes "
       "there too when --segmentation is not given)")(
+      "robot", po::value(&opt.robot),
+      "URDF of the robot: the inputs are joint logs (t, one column per joint of the chain,\n"
+      "named as in the URDF), turned into tool poses by forward kinematics")(
+      "base", po::value(&opt.base), "with --robot: the chain's first link (the pose frame W)")(
+      "tool", po::value(&opt.tool),
+      "with --robot: the chain's last link (G, after robot.tool_offset of the task)")(
       "list-plugins", po::bool_switch(&opt.list_plugins),
       "list the plugins found, from where, and those refused, then exit")(
       "config", po::value(&config_file), "file of option=value lines (same names as above)");
@@ -159,6 +258,10 @@ int main(int argc, char** argv) {
       if (opt.output.empty()) missing += " --output";
       if (!missing.empty()) {
         std::cerr << "contactid-estimate: missing" << missing << " (see --help)\n";
+        return app::kUsageError;
+      }
+      if (const std::string problem = robot_usage_problem(opt); !problem.empty()) {
+        std::cerr << "contactid-estimate: " << problem << " (see --help)\n";
         return app::kUsageError;
       }
     }

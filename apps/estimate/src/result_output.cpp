@@ -139,14 +139,29 @@ std::string result_json(const EstimationResult& r, const std::vector<Trajectory>
 }
 
 void write_segmentation_csv(std::ostream& out, const EstimationResult& r,
-                            const std::vector<Trajectory>& inputs) {
+                            const std::vector<Trajectory>& inputs,
+                            const PosteriorColumns& posteriors) {
   const bool several = inputs.size() > 1;
-  out << (several ? "input,t,state\n" : "t,state\n");
-  out << std::setprecision(17);
+  out << (several ? "input,t,state" : "t,state");
+  if (posteriors.per_input)
+    for (const auto& s : posteriors.states) out << ",p_" << s;
+  out << '\n';
   for (const auto& s : r.segments)
     for (std::size_t i = s.first; i <= s.last; ++i) {
       if (several) out << s.input << ',';
-      out << inputs[s.input].samples[i].t << ',' << s.state << '\n';
+      out << std::setprecision(17) << inputs[s.input].samples[i].t << ',' << s.state;
+      if (posteriors.per_input) {
+        // 6 significant digits: probabilities, not data to round-trip.
+        const Eigen::MatrixXd& p = (*posteriors.per_input)[s.input];
+        out << std::setprecision(6);
+        for (Eigen::Index c = 0; c < p.cols(); ++c) {
+          // Below 1e-12 is 0 at this precision (and keeps denormals, which
+          // some readers refuse, out of the file).
+          const double v = p(static_cast<Eigen::Index>(i), c);
+          out << ',' << (v < 1e-12 ? 0.0 : v);
+        }
+      }
+      out << '\n';
     }
 }
 

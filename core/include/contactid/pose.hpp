@@ -33,6 +33,10 @@ struct PoseMatrix {
   double t = 0.0;
   std::array<double, 9> rotation{};  ///< row-major
   std::array<double, 3> position{};
+  /// Set by the outlier screening (segment/pose_outliers.hpp): the sample
+  /// keeps its place in the stream, so segments and SEG.csv stay complete,
+  /// but no contact gives rows for it, so it moves no estimate and no score.
+  bool excluded = false;
 
   PoseView view() const { return PoseView{t, rotation.data(), position.data()}; }
   Eigen::Matrix3d R() const {

@@ -166,9 +166,10 @@ void contact_rows(const BoundContact& contact, const PoseMatrix& pose, ContactRo
   if (P > DescribeBuffers::kMaxColumns || K > DescribeBuffers::kMaxColumns)
     throw PluginError(std::string("plugin '") + d.name +
                       "' declares too many parameters or coordinates (max 16)");
+  rows.count = 0;
+  if (pose.excluded) return;
   DescribeBuffers buffers(P, K);
   const ContactPointAffine out = buffers.affine();
-  rows.count = 0;
   const bool defined = call_describe(contact, pose, out);
   if (const char* overrun = buffers.overrun())
     throw PluginError(plugin_at(contact, pose) + ": describe() wrote past the end of " + overrun +

@@ -444,14 +444,24 @@ void finish_state(const StateModel& state, StateEstimate& est,
 // every rim point radially), which the fit's own residual scatter cannot see.
 // First order: d(c, R) = -(J^T J)^-1 J^T dr, dr_i = u_i^T dp_i with u_i the
 // unit radial direction and J_i = (-u_i^T, -1).
+//
+// The fit's residuals then test the model: their expected sum of squares is
+// tr(M Sigma_r), with M = I - J (J^T J)^-1 J^T the residual maker and
+// Sigma_r the radial covariance of the points (independent part plus the
+// shared global part: a peg radius error moves c2 and c3 rim points in
+// opposite directions, which the circle does not absorb). Only a sum beyond
+// that is misfit the model does not know (correlations inside a segment,
+// unmodelled geometry), and it scales the independent part.
 Eigen::Matrix3d propagated_circle_covariance(const EstimationResult& result,
-                                             const Eigen::Vector2d& center,
-                                             const Eigen::Matrix3d& scatter_covariance) {
+                                             const Eigen::Vector2d& center, double radius) {
   const auto n = static_cast<Eigen::Index>(result.points.size());
   Eigen::MatrixXd J(n, 3);
   std::vector<Eigen::Vector2d> u(static_cast<std::size_t>(n));
+  Eigen::VectorXd residual(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    u[i] = (result.points[i].point - center).normalized();
+    const Eigen::Vector2d d = result.points[i].point - center;
+    u[i] = d.normalized();
+    residual(i) = d.norm() - radius;
     J.row(i) << -u[i].x(), -u[i].y(), -1.0;
   }
   const Eigen::Matrix3d JtJ_inv = (J.transpose() * J).inverse();
@@ -465,22 +475,31 @@ Eigen::Matrix3d propagated_circle_covariance(const EstimationResult& result,
       if (std::find(globals.begin(), globals.end(), g) == globals.end() &&
           result.parameters.count(g))
         globals.push_back(g);
+  const auto G = static_cast<Eigen::Index>(globals.size());
   const Eigen::MatrixXd Cg = fixed_covariance(globals, result);
   Eigen::Matrix3d independent = Eigen::Matrix3d::Zero();
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(3, static_cast<Eigen::Index>(globals.size()));
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(3, G);
+  Eigen::MatrixXd radial_sensitivity = Eigen::MatrixXd::Zero(n, G);
+  Eigen::VectorXd radial_variance(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& p = result.points[i];
     independent += T[i] * p.conditional_covariance * T[i].transpose();
-    for (std::size_t g = 0; g < globals.size(); ++g) {
-      auto it = p.sensitivity.find(globals[g]);
-      if (it != p.sensitivity.end()) S.col(static_cast<Eigen::Index>(g)) += T[i] * it->second;
+    radial_variance(i) = u[i].dot(p.conditional_covariance * u[i]);
+    for (Eigen::Index g = 0; g < G; ++g) {
+      auto it = p.sensitivity.find(globals[static_cast<std::size_t>(g)]);
+      if (it == p.sensitivity.end()) continue;
+      S.col(g) += T[i] * it->second;
+      radial_sensitivity(i, g) = u[i].dot(it->second);
     }
   }
-  // The independent part is at least what the fit's own scatter shows
-  // (model misfit, correlations between points of one segment).
-  if (scatter_covariance.allFinite() && scatter_covariance.trace() > independent.trace())
-    independent = scatter_covariance;
-  return independent + S * Cg * S.transpose();
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) - J * JtJ_inv * J.transpose();
+  const Eigen::MatrixXd radial_covariance =
+      Eigen::MatrixXd(radial_variance.asDiagonal()) +
+      radial_sensitivity * Cg * radial_sensitivity.transpose();
+  const double expected = (M * radial_covariance).trace();
+  const double observed = residual.squaredNorm();
+  const double misfit = expected > 0.0 ? std::max(1.0, observed / expected) : 1.0;
+  return misfit * independent + S * Cg * S.transpose();
 }
 
 void fit_environment_circle(EstimationResult& result, const EstimationOptions& options,
@@ -502,7 +521,7 @@ void fit_environment_circle(EstimationResult& result, const EstimationOptions& o
       c.method = "circle_fit";
       c.center = fit.center;
       c.radius = fit.radius;
-      c.covariance = propagated_circle_covariance(result, fit.center, fit.covariance);
+      c.covariance = propagated_circle_covariance(result, fit.center, fit.radius);
       c.rms = fit.rms;
       c.points = fit.point_count;
       best = c;

@@ -184,11 +184,13 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   std::vector<FixedValues> fixed(S);
   if (!paper) fixed = initial_globals(setup, poses, out.noise);
   std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
+  std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
   double best_likelihood = -std::numeric_limits<double>::infinity();
   const std::size_t rounds = paper ? 1 : std::max<std::size_t>(setup.max_iterations, 1);
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<std::vector<std::string>> labels(poses.size());
     std::vector<std::map<std::string, WindowDiagnostics>> windows(poses.size());
+    std::vector<Eigen::MatrixXd> round_scores(poses.size());
     SegmentationIteration it;
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const auto n = static_cast<Eigen::Index>(poses[k].size());
@@ -204,10 +206,11 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
         windows[k][state.name] = std::move(sc.windows);
       }
       const std::vector<std::size_t> path = decode_states(scores, setup.network);
+      round_scores[k] = std::move(scores);
       for (std::size_t i = 0; i < path.size(); ++i) {
         labels[k].push_back(setup.network.states[path[i]]);
         it.log_likelihood +=
-            scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(path[i]));
+            round_scores[k](static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(path[i]));
         if (i > 0 && path[i] != path[i - 1]) it.log_likelihood -= setup.network.switch_cost;
       }
     }
@@ -225,6 +228,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
       out.chosen_iteration = round;
       out.states = labels;
       out.windows = std::move(windows);
+      chosen_scores = std::move(round_scores);
     }
     if (fixed_point) {
       out.converged = true;
@@ -246,6 +250,9 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
     history.push_back(std::move(labels));
   }
   out.converged = out.converged || paper;
+  out.posterior_states = setup.network.states;
+  for (const auto& scores : chosen_scores)
+    out.posteriors.push_back(state_posteriors(scores, setup.network));
   for (std::size_t k = 0; k < out.states.size(); ++k) {
     auto r = runs(k, poses[k], out.states[k]);
     out.segments.insert(out.segments.end(), r.begin(), r.end());

@@ -16,16 +16,94 @@ double score_of(const Eigen::MatrixXd& scores, Eigen::Index i, std::size_t s) {
   return std::isnan(v) ? kImpossible : v;
 }
 
+// log(exp(a) + exp(b)) without overflow; -inf is the identity.
+double log_add(double a, double b) {
+  if (a == kImpossible) return b;
+  if (b == kImpossible) return a;
+  const double hi = std::max(a, b);
+  return hi + std::log1p(std::exp(std::min(a, b) - hi));
+}
+
+void check_shapes(const Eigen::MatrixXd& scores, const DecoderNetwork& network) {
+  const std::size_t S = network.states.size();
+  if (static_cast<std::size_t>(scores.cols()) != S || network.allowed.size() != S ||
+      network.initial >= S || S == 0 || S > std::numeric_limits<std::uint16_t>::max())
+    throw std::invalid_argument("decode_states: scores and network do not match");
+}
+
 }  // namespace
+
+Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network) {
+  const std::size_t S = network.states.size();
+  const auto n = static_cast<std::size_t>(scores.rows());
+  if (n == 0) return {};
+  check_shapes(scores, network);
+  const std::size_t m = std::clamp<std::size_t>(network.min_duration, 1, n);
+  auto at = [m](std::size_t s, std::size_t k) { return s * m + k; };
+  const std::size_t X = S * m;
+  // alpha[i * X + x]: log of the summed weight of the valid prefixes ending
+  // in sub-state x at i, the emission of i included. beta (of the valid
+  // suffixes after i) is kept for one sample at a time: the marginals are
+  // taken on the way back, so memory is one alpha per sample and sub-state.
+  std::vector<double> alpha(n * X, kImpossible);
+  for (std::size_t s = 0; s < S; ++s)
+    alpha[at(s, 0)] = score_of(scores, 0, s) - (s == network.initial ? 0.0 : network.initial_cost);
+  for (std::size_t i = 1; i < n; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    const double* a = &alpha[(i - 1) * X];
+    double* here = &alpha[i * X];
+    for (std::size_t s = 0; s < S; ++s) {
+      const double own = score_of(scores, ii, s);
+      double enter = m == 1 ? a[at(s, 0)] : kImpossible;
+      for (std::size_t p = 0; p < S; ++p)
+        if (p != s && network.allowed[p][s])
+          enter = log_add(enter, a[at(p, m - 1)] - network.switch_cost);
+      here[at(s, 0)] = enter + own;
+      for (std::size_t k = 1; k + 1 < m; ++k) here[at(s, k)] = a[at(s, k - 1)] + own;
+      if (m >= 2) here[at(s, m - 1)] = log_add(a[at(s, m - 1)], a[at(s, m - 2)]) + own;
+    }
+  }
+  Eigen::MatrixXd out =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(S));
+  auto take_marginals = [&](std::size_t i, const std::vector<double>& beta) {
+    std::vector<double> weight(S, kImpossible);
+    double total = kImpossible;
+    for (std::size_t s = 0; s < S; ++s) {
+      for (std::size_t k = 0; k < m; ++k)
+        weight[s] = log_add(weight[s], alpha[i * X + at(s, k)] + beta[at(s, k)]);
+      total = log_add(total, weight[s]);
+    }
+    if (total == kImpossible) return;  // no valid sequence at all
+    for (std::size_t s = 0; s < S; ++s)
+      out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(s)) = std::exp(weight[s] - total);
+  };
+  // A sequence ends at the end of a chain: its last run lasts min_duration.
+  std::vector<double> beta(X, kImpossible), before(X);
+  for (std::size_t s = 0; s < S; ++s) beta[at(s, m - 1)] = 0.0;
+  take_marginals(n - 1, beta);
+  for (std::size_t i = n - 1; i-- > 0;) {
+    const auto ii = static_cast<Eigen::Index>(i + 1);
+    for (std::size_t s = 0; s < S; ++s) {
+      const double next_own = score_of(scores, ii, s);
+      for (std::size_t k = 0; k + 1 < m; ++k) before[at(s, k)] = next_own + beta[at(s, k + 1)];
+      double last = next_own + beta[at(s, m - 1)];  // staying
+      for (std::size_t q = 0; q < S; ++q)
+        if (q != s && network.allowed[s][q])
+          last = log_add(last, score_of(scores, ii, q) - network.switch_cost + beta[at(q, 0)]);
+      before[at(s, m - 1)] = last;
+    }
+    std::swap(beta, before);
+    take_marginals(i, beta);
+  }
+  return out;
+}
 
 std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
                                        const DecoderNetwork& network) {
   const std::size_t S = network.states.size();
   const auto n = static_cast<std::size_t>(scores.rows());
   if (n == 0) return {};
-  if (static_cast<std::size_t>(scores.cols()) != S || network.allowed.size() != S ||
-      network.initial >= S || S == 0 || S > std::numeric_limits<std::uint16_t>::max())
-    throw std::invalid_argument("decode_states: scores and network do not match");
+  check_shapes(scores, network);
   // Chain of m sub-states per state: k = 0 entered by a change, k = m - 1 the
   // only one that may stay or change.
   const std::size_t m = std::clamp<std::size_t>(network.min_duration, 1, n);

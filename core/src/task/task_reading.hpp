@@ -25,6 +25,7 @@ ReadStatus read_task_sections(Context& ctx, const YAML::Node& root, TaskConfig& 
 void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings& out);
 void read_estimation(Context& ctx, const Entry& section, EstimationSettings& out);
 void read_noise(Context& ctx, const Entry& section, std::optional<NoiseSettings>& out);
+void read_robot(Context& ctx, const Entry& section, std::optional<RobotSettings>& out);
 
 void check_network(ProblemList& problems, const ReadStatus& status, const TaskConfig& config);
 

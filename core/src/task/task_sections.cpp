@@ -9,7 +9,7 @@ namespace {
 const std::vector<std::string> kSections = {
     "task",         "description",   "plugins",       "parameters",  "contacts",
     "states",       "initial_state", "default_state", "transitions", "incompatible",
-    "segmentation", "estimation",    "noise"};
+    "segmentation", "estimation",    "noise",         "robot"};
 const std::vector<std::string> kRequired = {"task", "contacts", "states", "transitions",
                                             "initial_state"};
 
@@ -162,6 +162,8 @@ ReadStatus read_task_sections(Context& ctx, const YAML::Node& root, TaskConfig& 
       read_estimation(ctx, e, config.estimation);
     } else if (e.key == "noise") {
       read_noise(ctx, e, config.noise);
+    } else if (e.key == "robot") {
+      read_robot(ctx, e, config.robot);
     }
     const bool mapping =
         e.key == "parameters" || e.key == "contacts" || e.key == "states" || e.key == "transitions";

@@ -140,7 +140,7 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
 
 void read_estimation(Context& ctx, const Entry& section, EstimationSettings& out) {
   static const std::vector<std::string> keys = {"estimator", "rank_tolerance", "max_std",
-                                                "circle_fit"};
+                                                "circle_fit", "outlier_threshold"};
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
     if (e.key == "estimator") {
       if (auto i = read_choice(ctx, e.value, e.line, e.path, kFitMethods))
@@ -155,6 +155,11 @@ void read_estimation(Context& ctx, const Entry& section, EstimationSettings& out
         out.max_std = *v;
     } else if (e.key == "circle_fit") {
       read_circle_fit(ctx, e, out);
+    } else if (e.key == "outlier_threshold") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x == 0.0 || x >= 3.0; },
+              "must be 0 (no screening) or at least 3 (fewer noise stds flag clean samples)"))
+        out.outlier_threshold = *v;
     }
   }
 }

@@ -143,11 +143,34 @@ TEST(EstimateCli, AutomaticSegmentationOfTheExampleAgreesWithItsLabels) {
   for (const auto& name : {"peg_radius", "peg_length", "surface_height", "hole_center_x",
                            "hole_center_y", "hole_radius"})
     EXPECT_TRUE(j["parameters"].contains(name)) << name;
+  // SEG.csv: t, state, then each state's probability; they sum to 1 and
+  // the decoded state is the likeliest almost everywhere.
   std::ifstream seg_in(seg);
   std::string line;
-  std::size_t lines = 0;
-  while (std::getline(seg_in, line)) ++lines;
-  EXPECT_EQ(lines, contactid::io::read_pose_file(kExample + "/insertion.csv").size() + 1);
+  std::getline(seg_in, line);
+  EXPECT_EQ(line, "t,state,p_free,p_c1,p_c2,p_c3,p_c23");
+  const std::vector<std::string> names = {"free", "c1", "c2", "c3", "c23"};
+  std::size_t rows = 0, decoded_likeliest = 0;
+  while (std::getline(seg_in, line)) {
+    ++rows;
+    std::stringstream fields(line);
+    std::string t, state, p;
+    std::getline(fields, t, ',');
+    std::getline(fields, state, ',');
+    double sum = 0.0, best = -1.0;
+    std::string likeliest;
+    for (const auto& name : names) {
+      ASSERT_TRUE(std::getline(fields, p, ',')) << line;
+      const double v = std::stod(p);
+      EXPECT_GE(v, 0.0);
+      sum += v;
+      if (v > best) best = v, likeliest = name;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-4) << line;
+    decoded_likeliest += likeliest == state;
+  }
+  EXPECT_EQ(rows, contactid::io::read_pose_file(kExample + "/insertion.csv").size());
+  EXPECT_GE(static_cast<double>(decoded_likeliest), 0.95 * static_cast<double>(rows));
 }
 
 }  // namespace

@@ -4,8 +4,10 @@
 // (docs/reliability.md gives the measured figures).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include "messy_log.hpp"
 
@@ -86,8 +88,20 @@ TEST(ToleratedInput, GapsInTime) {
   ASSERT_LT(log.size(), before - 100);
   for (bool labels : {true, false}) {
     SCOPED_TRACE(labels ? "labelled" : "automatic");
-    expect_covered(estimate(folder, labels ? "labelled" : "automatic", log, labels),
-                   read_truth(sim.truth), 3.0);
+    const std::string name = labels ? "labelled" : "automatic";
+    const Outcome o = estimate(folder, name, log, labels);
+    expect_covered(o, read_truth(sim.truth), 3.0);
+    // Reported: one gap per cut (3 insertions x 2 states), each named.
+    const auto result = nlohmann::json::parse(read_text(folder / (name + ".json")));
+    ASSERT_EQ(result.at("time_gaps").size(), 6u) << result.at("time_gaps");
+    for (const auto& g : result.at("time_gaps")) {
+      EXPECT_NEAR(g.at("seconds").get<double>(), 0.52, 0.03) << g;
+      EXPECT_NE(
+          o.run.output.find(":" + std::to_string(g.at("line").get<std::size_t>()) + ": a gap of "),
+          std::string::npos);
+    }
+    // The samples beside a gap are not glitches: the side they continue predicts them.
+    EXPECT_EQ(result.at("outliers").at("count").get<std::size_t>(), 0u) << result.at("outliers");
   }
 }
 
@@ -107,19 +121,54 @@ TEST(ToleratedInput, NearUnitQuaternionsAreNormalised) {
     EXPECT_NEAR(scaled.estimates.at(name).value, e.value, 1e-6 * e.std) << name;
 }
 
-// 1% of the samples jump by 5 mm (tracker glitches). Seed 3 is the worst of
-// seeds 1-5 measured for docs/reliability.md.
+// Largest |shift| of an estimate from the clean log's, in the clean std.
+double largest_shift(const Outcome& clean, const Outcome& messy) {
+  double worst = 0.0;
+  for (const auto& [name, c] : clean.estimates) {
+    const auto it = messy.estimates.find(name);
+    if (it != messy.estimates.end())
+      worst = std::max(worst, std::abs(it->second.value - c.value) / c.std);
+  }
+  return worst;
+}
+
+// 1% of the samples jump by 5 mm (tracker glitches): the screening flags
+// exactly them in RESULT.json, and without their rows no estimate moves by
+// more than 3 of the clean log's std. Seed 3 was the worst of seeds 1-5
+// before the screening (7 clean std).
 TEST(ToleratedInput, OnePercentOfFiveMillimetreOutliers) {
   const fs::path folder = test_folder("messy_data");
-  const SimulatedLog sim = simulated_log(3);
-  const Trajectory clean = read_log(sim.poses);
-  Trajectory log = clean;
-  const auto moved = add_position_jumps(log, 0.01, 0.005, 3);
-  ASSERT_EQ(moved.size(), 15u);
-  const Outcome reference = estimate(folder, "clean", clean, false);
-  const Outcome messy = estimate(folder, "outliers", log, false);
-  print_shift("automatic", reference, messy);
-  expect_covered(messy, read_truth(sim.truth), 3.0);
+  for (int seed : {1, 3}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const SimulatedLog sim = simulated_log(seed);
+    const Trajectory clean = read_log(sim.poses);
+    Trajectory log = clean;
+    const auto moved = add_position_jumps(log, 0.01, 0.005, static_cast<unsigned>(seed));
+    ASSERT_EQ(moved.size(), 15u);
+    std::set<std::size_t> lines;
+    for (std::size_t i : moved) lines.insert(csv_line_of(i));
+    for (bool labels : {false, true}) {
+      if (labels && seed != 3) continue;
+      SCOPED_TRACE(labels ? "labelled" : "automatic");
+      const std::string tag = std::to_string(seed) + (labels ? "_labelled" : "_automatic");
+      const Outcome reference = estimate(folder, "clean_" + tag, clean, labels);
+      const Outcome messy = estimate(folder, "outliers_" + tag, log, labels);
+      print_shift(tag.c_str(), reference, messy);
+      expect_covered(messy, read_truth(sim.truth), 3.0);
+      EXPECT_LE(largest_shift(reference, messy), 3.0);
+      const auto result = nlohmann::json::parse(read_text(folder / ("outliers_" + tag + ".json")));
+      std::set<std::size_t> flagged;
+      for (const auto& o : result.at("outliers").at("samples"))
+        flagged.insert(o.at("line").get<std::size_t>());
+      EXPECT_EQ(flagged, lines);
+      EXPECT_NE(
+          messy.run.output.find("15 of " + std::to_string(log.size()) + " samples are outliers"),
+          std::string::npos)
+          << messy.run.output;
+      const auto none = nlohmann::json::parse(read_text(folder / ("clean_" + tag + ".json")));
+      EXPECT_EQ(none.at("outliers").at("count").get<std::size_t>(), 0u);
+    }
+  }
 }
 
 }  // namespace

@@ -17,18 +17,9 @@ const TaskConfig& example_task() {
 }
 
 SegmentationSetup setup_for(const TaskConfig& task) {
-  std::vector<StateModel> states;
-  for (const auto& s : task.states) {
-    StateModel m{s.name, {}};
-    for (const auto& c : s.contacts) {
-      const ContactSpec* spec = task.find_contact(c);
-      m.contacts.push_back(test::bind(c, spec->model, spec->motion));
-    }
-    states.push_back(std::move(m));
-  }
   EstimationOptions est = estimation_options(task);
   est.window = 0;
-  return segmentation_setup(task, std::move(states), est);
+  return segmentation_setup(task, test::task_states(task), est);
 }
 
 struct AutoRun {

@@ -77,6 +77,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"rank_tolerance: 1.0e-9", "rank_tolerance: 1",
                  "estimation.rank_tolerance: must be in (0, 1) (got 1)"},
         BadValue{"max_std: 1.0", "max_std: -1", "estimation.max_std: must be positive (got -1)"},
+        BadValue{"outlier_threshold: 8", "outlier_threshold: 2",
+                 "estimation.outlier_threshold: must be 0 (no screening) or at least 3 (fewer "
+                 "noise stds flag clean samples) (got 2)"},
         BadValue{"peg_length:     {min: 0.0, max: 1.0}", "peg_length: {min: 2.0, max: 1.0}",
                  "parameters.peg_length: min (2) is greater than max (1)"},
         BadValue{"peg_length:     {min: 0.0, max: 1.0}", "peg_length: {min: zero}",

@@ -22,9 +22,10 @@ struct PoseNoise {
 /// motion is smooth on that scale; the noise is not), and the robust scale
 /// (1.4826 x median absolute deviation) of the prediction errors, corrected
 /// for the prediction's own variance, is the std. Orientation errors are
-/// rotation vectors relative to the sample's own orientation. Samples with
-/// fewer than 4 neighbours on a side are skipped; returns samples = 0 and
-/// zero stds when no sample qualifies.
+/// rotation vectors relative to the sample's own orientation. Excluded
+/// samples (PoseMatrix::excluded) are neither judged nor used as neighbours;
+/// samples without 4 usable neighbours on each side within 12 samples are
+/// skipped; returns samples = 0 and zero stds when no sample qualifies.
 PoseNoise estimate_pose_noise(std::span<const std::vector<PoseMatrix>> inputs);
 
 }  // namespace contactid

@@ -51,6 +51,10 @@ struct SegmentationOutcome {
   std::vector<Segment> segments;
   /// Per input, per contact state: the final scoring's aligned windows.
   std::vector<std::map<std::string, WindowDiagnostics>> windows;
+  /// Per input: samples x states (the network's order), each sample's state
+  /// probabilities under the chosen iteration's scores (state_posteriors).
+  std::vector<Eigen::MatrixXd> posteriors;
+  std::vector<std::string> posterior_states;  ///< the columns of `posteriors`
   std::vector<SegmentationIteration> iterations;
   bool converged = false;  ///< the last iteration changed nothing
   /// The loop came back to an earlier segmentation; `states` is then the

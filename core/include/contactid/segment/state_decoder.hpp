@@ -31,4 +31,14 @@ struct DecoderNetwork {
 std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
                                        const DecoderNetwork& network);
 
+/// Per-sample state probabilities (n x states) under the distribution that
+/// gives each valid sequence a probability proportional to exp(its decode
+/// objective above): the scores as log-likelihood ratios, the switch and
+/// initial costs as log-priors, the minimum duration and the transitions as
+/// hard constraints. Forward-backward over the same expanded chain, in log
+/// space. Rows sum to 1; empty for no samples. They are as confident as the
+/// scores are independent: scores of neighbouring samples share windows, so
+/// read them as a ranking of the alternatives, not as calibrated odds.
+Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network);
+
 }  // namespace contactid

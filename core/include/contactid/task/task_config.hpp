@@ -19,6 +19,7 @@
 //   plugins' descriptors, handed in through a callback, once they are loaded.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -100,6 +101,16 @@ struct NoiseSettings {
   double orientation_std = 0.0;  ///< rad, > 0
 };
 
+/// The `robot:` block, for joint-angle input through a URDF
+/// (docs/robot-input.md). Which joints exist is only known once the URDF is
+/// read, so joint names are checked there (contactid/robot/robot_task.hpp).
+struct RobotSettings {
+  std::array<double, 3> tool_position{};              ///< m, G's origin in the tool link
+  std::array<double, 4> tool_quaternion{1, 0, 0, 0};  ///< G in the tool link, (w, x, y, z), unit
+  std::map<std::string, double> joint_noise;  ///< encoder noise std per joint: rad (m if prismatic)
+  std::size_t line = 0;                       ///< of the `robot:` key
+};
+
 /// A circle fit through the environment points of the contacts whose model
 /// labels them `point_label`; its results are the three named parameters.
 struct CircleFitSpec {
@@ -114,6 +125,10 @@ struct EstimationSettings {
   FitMethod estimator = FitMethod::iv;  ///< for the whole-interval estimates
   double rank_tolerance = 1.0e-9;       ///< relative, on the unscaled singular values; in (0, 1)
   double max_std = 1.0;  ///< metres; a direction with a larger std is not identifiable, > 0
+  /// A sample whose pose is further than this from the smooth prediction of
+  /// its neighbours (Mahalanobis distance in noise stds, position and
+  /// orientation together) is an outlier and gives no rows; 0: no screening.
+  double outlier_threshold = 8.0;
   std::optional<CircleFitSpec> circle_fit;
 };
 
@@ -132,6 +147,7 @@ struct TaskConfig {
   SegmentationSettings segmentation;
   EstimationSettings estimation;
   std::optional<NoiseSettings> noise;
+  std::optional<RobotSettings> robot;
 
   /// 1-based line of every key and list item read, by key path: "task",
   /// "plugins[2]", "contacts.c1.model", "states.c23[1]", "transitions.c2",

@@ -28,10 +28,19 @@ struct RunInfo {
 std::string result_json(const EstimationResult& result, const std::vector<Trajectory>& inputs,
                         const RunInfo& info, const nlohmann::json& extra);
 
-/// SEG.csv: header t,state (with an input column when there are several
-/// inputs), one row per sample of every input in order.
+/// Per-sample state probabilities to add to SEG.csv, one column p_<state>
+/// per state; none when `per_input` is null.
+struct PosteriorColumns {
+  std::vector<std::string> states;
+  const std::vector<Eigen::MatrixXd>* per_input = nullptr;  ///< samples x states
+};
+
+/// SEG.csv: header t,state (with an input column first when there are
+/// several inputs, and the posterior columns last when given), one row per
+/// sample of every input in order.
 void write_segmentation_csv(std::ostream& out, const EstimationResult& result,
-                            const std::vector<Trajectory>& inputs);
+                            const std::vector<Trajectory>& inputs,
+                            const PosteriorColumns& posteriors = {});
 
 /// Parameters with std and source, beside the truth when given; then the
 /// segments and the notes.

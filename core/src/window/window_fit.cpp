@@ -1,0 +1,154 @@
+#include "contactid/window/window_fit.hpp"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "contactid/window/sliding_window.hpp"
+
+namespace contactid::window {
+namespace {
+
+// Bounded sizes: the fits allocate nothing.
+using SmallMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
+
+void check_layout(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                  std::span<const Eigen::Index> offset, std::size_t window) {
+  if (offset.empty() || A.rows() != b.size() || offset.back() != A.rows())
+    throw std::invalid_argument("moving window: offsets do not match the rows");
+  if (window == 0 || window > offset.size() - 1)
+    throw std::invalid_argument("moving window: window must be in [1, samples]");
+}
+
+// Runs the window over the run and calls visit(start, factor) for every full window.
+template <class Visit>
+void slide(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, std::span<const int> row_kind,
+           std::span<const Eigen::Index> offset, std::size_t window, Visit&& visit) {
+  check_layout(A, b, offset, window);
+  const bool kinds = !row_kind.empty();
+  if (kinds && row_kind.size() != static_cast<std::size_t>(A.rows()))
+    throw std::invalid_argument("moving window: one row kind per row needed");
+  SlidingWindowQR queue(A.cols(), window, kinds);
+  const std::size_t n = offset.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Index r0 = offset[i], m = offset[i + 1] - offset[i];
+    queue.push(A.middleRows(r0, m), b.segment(r0, m),
+               kinds ? row_kind.subspan(static_cast<std::size_t>(r0), static_cast<std::size_t>(m))
+                     : std::span<const int>());
+    if (i + 1 >= window) visit(i + 1 - window, queue.current());
+  }
+}
+
+}  // namespace
+
+WindowFit fit_window(const RowFactor& factor, double rank_threshold) {
+  WindowFit fit;
+  const Eigen::Index k = factor.unknowns();
+  const FactorMatrix& T = factor.triangle();
+  if (k == 0) {
+    fit.chi2 = T(0, 0) * T(0, 0);
+    fit.condition = 1.0;
+    return fit;
+  }
+  UnknownVector scale(k);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const double norm = T.col(j).head(j + 1).norm();
+    scale(j) = norm > 0.0 ? norm : 1.0;
+  }
+  const SmallMatrix S = T.topLeftCorner(k, k) * scale.cwiseInverse().asDiagonal();
+  const UnknownVector rhs = T.col(k).head(k);
+  const double inf = std::numeric_limits<double>::infinity();
+  if (factor.rows() >= static_cast<std::size_t>(k)) {
+    // Fast path: the scaled columns have unit norm, so s_max >= 1 and every
+    // pivot of a pivoted QR is >= s_min >= 1 / condition relative to the
+    // first (|R_11| = 1): below 1 / rank_threshold the rank is full, the
+    // basic solution is the unique one and back substitution on the
+    // triangle gives it without the pivoted QR.
+    const UnknownVector s = Eigen::JacobiSVD<SmallMatrix>(S).singularValues();
+    fit.condition = s(k - 1) > 0.0 ? s(0) / s(k - 1) : inf;
+    if (fit.condition * rank_threshold < 1.0) {
+      fit.rank = k;
+      fit.x = S.triangularView<Eigen::Upper>().solve(rhs).cwiseQuotient(scale);
+      fit.chi2 = residual_sum_of_squares(factor, fit.x);
+      return fit;
+    }
+  } else {
+    fit.condition = inf;  // the scratch fit's R has fewer than k rows
+  }
+  Eigen::ColPivHouseholderQR<SmallMatrix> qr(k, k);
+  qr.setThreshold(rank_threshold);
+  qr.compute(S);
+  fit.rank = qr.rank();
+  fit.x = qr.solve(rhs).cwiseQuotient(scale);
+  fit.chi2 = residual_sum_of_squares(factor, fit.x);
+  return fit;
+}
+
+double residual_sum_of_squares(const RowFactor& factor,
+                               const Eigen::Ref<const Eigen::VectorXd>& x) {
+  const Eigen::Index k = factor.unknowns();
+  if (x.size() != k)
+    throw std::invalid_argument("residual_sum_of_squares: x has the wrong number of unknowns");
+  const FactorMatrix& T = factor.triangle();
+  // T [-x; 1]: rows 0..k-1 are T_b - T_A x, row k is the part of b no
+  // column can reach.
+  double ssr = T(k, k) * T(k, k);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    double e = T(i, k);
+    for (Eigen::Index j = i; j < k; ++j) e -= T(i, j) * x(j);
+    ssr += e * e;
+  }
+  return ssr;
+}
+
+double centred_r2(const RowFactor& factor, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  const double sst = factor.centred_total_sum_of_squares();
+  return sst > 0.0 ? 1.0 - residual_sum_of_squares(factor, x) / sst
+                   : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<WindowFit> moving_window_fits(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                          std::span<const Eigen::Index> offset, std::size_t window,
+                                          const Eigen::MatrixXd* prior) {
+  RowFactor prior_rows(A.cols());
+  if (prior) {
+    if (prior->cols() != A.cols() + 1)
+      throw std::invalid_argument("moving_window_fits: prior rows need A's columns and b");
+    prior_rows.add_rows(prior->leftCols(A.cols()), prior->col(A.cols()), {});
+  }
+  std::vector<WindowFit> fits;
+  fits.reserve(offset.size() > window ? offset.size() - window : 0);
+  RowFactor with_prior(A.cols());
+  slide(A, b, {}, offset, window, [&](std::size_t, const RowFactor& factor) {
+    if (prior_rows.rows() == 0) {
+      fits.push_back(fit_window(factor));
+      return;
+    }
+    with_prior = factor;
+    with_prior.merge(prior_rows);
+    fits.push_back(fit_window(with_prior));
+  });
+  return fits;
+}
+
+std::vector<double> moving_window_r2(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                     std::span<const int> row_kind,
+                                     std::span<const Eigen::Index> offset, std::size_t window,
+                                     std::span<const Eigen::VectorXd> x) {
+  if (row_kind.empty() && A.rows() > 0)
+    throw std::invalid_argument("moving_window_r2: one row kind per row needed");
+  std::vector<double> r2;
+  r2.reserve(x.size());
+  slide(A, b, row_kind, offset, window, [&](std::size_t start, const RowFactor& factor) {
+    if (start >= x.size())
+      throw std::invalid_argument("moving_window_r2: one estimate per window needed");
+    r2.push_back(centred_r2(factor, x[start]));
+  });
+  return r2;
+}
+
+}  // namespace contactid::window

@@ -1,0 +1,67 @@
+# The peg-in-hole task of examples/peg_in_hole/task.yaml with a robot: block, for
+# joint-angle input through examples/robot/ur5_like.urdf (docs/robot-input.md).
+task: peg_in_hole
+description: 3-D peg-in-hole insertion (Debus, Dupont & Howe)
+# Plugins the task needs; each name must be found by the registry.
+plugins: [c1_tangent, c2_tangent, c3_tangent, fixed_in_object, pivot_on_edge, slide_along_axis]
+parameters:                     # every global property the contact models use
+  peg_radius:     {min: 0.0, max: 0.1}   # plausibility bounds in metres (optional)
+  peg_length:     {min: 0.0, max: 1.0}
+  surface_height: {}
+  hole_center_x:  {}
+  hole_center_y:  {}
+  hole_radius:    {min: 0.0, max: 0.1}
+contacts:                       # a contact = a contact-model plugin + a motion-constraint plugin
+  c1: {model: c1_tangent, motion: fixed_in_object}
+  c2: {model: c2_tangent, motion: pivot_on_edge}
+  c3: {model: c3_tangent, motion: slide_along_axis}
+states:                         # a state = the set of contacts active at once
+  free: []
+  c1: [c1]
+  c2: [c2]
+  c3: [c3]
+  c23: [c2, c3]
+initial_state: free             # the state every trial starts in
+default_state: free             # chosen when no contact state is accepted
+transitions:                    # allowed successors of each state
+  free: [c1]
+  c1: [free, c2]
+  c2: [free, c1, c3, c23]
+  c3: [free, c2, c23]
+  c23: [free, c2]
+incompatible: []                # pairs of contacts that cannot be active together
+segmentation:                   # which state each sample is in (docs/segmentation.md)
+  method: likelihood            # likelihood (default) | paper (R^2 acceptance, for comparison)
+  window: 30                    # samples (paper: 30)
+  alignment: centered           # centered | trailing | leading
+  min_segment_samples: 10       # no run of a state is shorter
+  switch_penalty: 50.0          # log-likelihood cost of a change of state
+  outlier_scale: 3.0            # spread of residuals no contact explains, in noise stds
+  residual_cap: 25.0            # cap on a row's squared normalised residual (outliers)
+  max_iterations: 10            # segmentation-estimation rounds
+  r2_threshold: 0.99            # paper method: R^2 acceptance (paper: 0.99)
+  condition_limit: 1.0e4        # paper method: column-scaled condition number limit
+  estimator: tls                # paper method: ls | tls (mixed LS-TLS, the paper's choice)
+# noise:                        # pose noise; estimated from the data when absent
+#   position_std: 5.0e-5        # m, per axis
+#   orientation_std: 8.7e-4     # rad, per axis of the rotation vector
+estimation:                     # estimates over whole segments, once they are known
+  estimator: iv                 # ls | tls | iv; iv is consistent under orientation noise (docs/estimation.md)
+  rank_tolerance: 1.0e-9        # relative, on unscaled singular values
+  max_std: 1.0                  # metres; a direction with a larger std is not identifiable
+  circle_fit:                   # fit a circle through the environment points labelled point_label
+    point_label: rim
+    center_x: hole_center_x
+    center_y: hole_center_y
+    radius: hole_radius
+robot:                          # joint-angle input (--robot URDF --base LINK --tool LINK)
+  tool_offset:                  # G in the tool link: here 5 cm beyond the flange, turned 0.3 rad
+    xyz: [0.0, 0.0, 0.05]       # m (or position: [x, y, z])
+    rpy: [0.0, 0.0, 0.3]        # rad, URDF roll-pitch-yaw (or quaternion: [w, x, y, z])
+  joint_noise:                  # encoder noise std per joint, rad; propagated to the pose
+    shoulder_pan_joint: 1.0e-4
+    shoulder_lift_joint: 1.0e-4
+    elbow_joint: 1.0e-4
+    wrist_1_joint: 1.0e-4
+    wrist_2_joint: 1.0e-4
+    wrist_3_joint: 1.0e-4

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Prints the benchmark table of scripts/bench from the groups' JSON files.
+
+Rates are Google Benchmark's, which divide by CPU time: on this shared
+2-core machine the CPU time of a single-threaded benchmark is what it costs,
+while wall time also counts the other processes' turns.
+"""
+import json
+import math
+import sys
+from pathlib import Path
+
+TEN_MINUTES_AT_1KHZ = 600_000  # samples
+
+
+# scripts/bench's groups, in the order the table lists them.
+GROUPS = ["engine", "likelihood", "csv", "pipeline_2", "pipeline_10", "pipeline_40"]
+
+
+def load(folder):
+    runs = {}
+    paths = [Path(folder) / f"{g}.json" for g in GROUPS]
+    for path in [p for p in paths if p.exists()]:
+        for b in json.loads(path.read_text())["benchmarks"]:
+            if b.get("run_type", "iteration") == "iteration":
+                runs[b["name"]] = b
+    return runs
+
+
+def seconds(b, key):
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+    return b[key] * scale
+
+
+def rate(b):
+    if "bytes_per_second" in b:
+        return f'{b["bytes_per_second"] / 1e6:,.1f} MB/s'
+    if "items_per_second" in b:
+        return f'{b["items_per_second"]:,.0f} samples/s'
+    return ""
+
+
+def verdict(ok):
+    return "met" if ok else "NOT met"
+
+
+def main(folder):
+    runs = load(folder)
+    if not runs:
+        sys.exit(f"bench_table: no benchmark results in {folder}")
+    print(f'{"benchmark":<36} {"wall/iter":>11} {"CPU/iter":>11} {"rate":>22} {"samples":>9} '
+          f'{"peak RSS":>10}')
+    for name, b in runs.items():
+        samples = f'{b["samples"]:,.0f}' if "samples" in b else ""
+        rss = f'{b["peak_rss_MB"]:.0f} MB' if "peak_rss_MB" in b else ""
+        print(f'{name:<36} {seconds(b, "real_time"):>10.4f}s {seconds(b, "cpu_time"):>10.4f}s '
+              f'{rate(b):>22} {samples:>9} {rss:>10}')
+
+    def per_second(name):
+        return runs[name]["items_per_second"] if name in runs else math.nan
+
+    inc = per_second("BM_EngineIncremental")
+    scratch = per_second("BM_EngineFromScratch")
+    factor = per_second("BM_EngineFactorUpdateOnly")
+    rows = per_second("BM_NetworkRowsFromPoses")
+    lik = per_second("BM_LikelihoodScoresAllFitted")
+    lik_fixed = per_second("BM_LikelihoodScoresGlobalsFixed")
+    print("\nratios (same process, same rows)")
+    print(f"  incremental engine / from-scratch recompute: {inc / scratch:6.2f}x")
+    print(f"  factor update alone / from-scratch recompute: {factor / scratch:6.2f}x")
+    print(f"  incremental engine incl. building rows: {1 / (1 / inc + 1 / rows):,.0f} samples/s")
+    print(f"  incremental engine / likelihood_scores as it is (all fitted): {inc / lik:6.2f}x")
+    print(f"  incremental engine / likelihood_scores as it is (globals fixed): "
+          f"{inc / lik_fixed:6.2f}x")
+
+    pipeline = sorted((b["samples"], seconds(b, "cpu_time"), b.get("peak_rss_MB", math.nan))
+                      for n, b in runs.items() if n.startswith("BM_Pipeline/"))
+    extrapolated = math.nan
+    if pipeline:
+        print("\nwhole pipeline (segment_and_estimate), CPU time")
+        for n, t, rss in pipeline:
+            print(f"  {n:>8,.0f} samples: {t:8.2f} s  ({n / t:,.0f} samples/s, peak RSS {rss:.0f} MB)")
+        n, t, _ = pipeline[-1]
+        linear = t * TEN_MINUTES_AT_1KHZ / n
+        print(f"  10-minute 1 kHz log ({TEN_MINUTES_AT_1KHZ:,} samples), linear from the "
+              f"largest run: {linear:,.0f} s")
+        extrapolated = linear
+        if len(pipeline) >= 2:
+            (n0, t0, _), (n1, t1, _) = pipeline[-2], pipeline[-1]
+            exponent = math.log(t1 / t0) / math.log(n1 / n0)
+            power = t1 * (TEN_MINUTES_AT_1KHZ / n1) ** exponent
+            print(f"  growth between the two largest runs: time ~ samples^{exponent:.2f}; "
+                  f"extrapolated so: {power:,.0f} s")
+            extrapolated = max(linear, power)
+
+    csv = runs.get("BM_ParsePoseCsv", {}).get("bytes_per_second", math.nan) / 1e6
+    print("\nissue 5 targets")
+    print(f"  >= 1,000,000 samples/s, network at window 30: {inc:,.0f} -> {verdict(inc >= 1e6)}")
+    print(f"  >= 50x the from-scratch recompute: {inc / scratch:.2f}x -> "
+          f"{verdict(inc / scratch >= 50)}")
+    print(f"  CSV parsing >= 100 MB/s: {csv:,.1f} MB/s -> {verdict(csv >= 100)}")
+    print(f"  whole pipeline, 10-minute 1 kHz log < 2 s: ~{extrapolated:,.0f} s (extrapolated) -> "
+          f"{verdict(extrapolated < 2)}")
+    print("  streaming latency p99 <= 20 us, streaming peak RSS < 50 MB: not measured "
+          "(no streaming mode yet)")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "build-bench/bench")

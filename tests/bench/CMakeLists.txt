@@ -1,0 +1,27 @@
+# contactid_bench: the Google Benchmark suite (issue 5). Built with the normal
+# build; scripts/bench runs it and prints the table of figures and ratios.
+# Timings belong in benchmarks, never in pass/fail checks; the one ctest test
+# below only runs every benchmark once on its real data (the pipeline at its
+# smallest size), so that a benchmark that crashes or throws is caught.
+find_package(benchmark REQUIRED)
+add_executable(contactid_bench
+  bench_window_engine.cpp
+  bench_likelihood.cpp
+  bench_csv.cpp
+  bench_pipeline.cpp)
+target_link_libraries(contactid_bench PRIVATE
+  contactid_core contactid_registry contactid_pegsim benchmark::benchmark_main)
+target_include_directories(contactid_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
+target_compile_definitions(contactid_bench PRIVATE
+  CONTACTID_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CONTACTID_PLUGIN_DIR="${CONTACTID_PLUGIN_OUTPUT_DIR}")
+contactid_warnings(contactid_bench)
+# The benchmarks load the project's plugins from the build tree.
+get_property(plugin_targets GLOBAL PROPERTY CONTACTID_PLUGIN_TARGETS)
+if(plugin_targets)
+  add_dependencies(contactid_bench ${plugin_targets})
+endif()
+add_test(NAME Bench.EveryBenchmarkRunsToTheEnd
+  COMMAND contactid_bench
+    "--benchmark_filter=BM_Engine|BM_Network|BM_Likelihood|BM_ParsePoseCsv|BM_Pipeline/2/"
+    --benchmark_min_time=0.01)

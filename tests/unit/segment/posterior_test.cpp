@@ -1,0 +1,124 @@
+// State posteriors against a from-scratch oracle: every sequence of states
+// enumerated, its decode objective exponentiated, the marginals summed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "contactid/segment/state_decoder.hpp"
+
+namespace contactid {
+namespace {
+
+DecoderNetwork network(std::size_t min_duration, double switch_cost, double initial_cost) {
+  DecoderNetwork n;
+  n.states = {"free", "a", "b"};
+  n.allowed = {{0, 1, 0}, {1, 0, 1}, {1, 0, 0}};  // free -> a -> b -> free, a -> free
+  n.min_duration = min_duration;
+  n.switch_cost = switch_cost;
+  n.initial_cost = initial_cost;
+  return n;
+}
+
+// The objective of decode_states for `path`, or -inf when it breaks a rule.
+double objective(const std::vector<std::size_t>& path, const Eigen::MatrixXd& scores,
+                 const DecoderNetwork& net) {
+  const std::size_t n = path.size();
+  const std::size_t m = std::min(net.min_duration, n);
+  double v = path[0] == net.initial ? 0.0 : -net.initial_cost;
+  std::size_t run = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0 && path[i] != path[i - 1]) {
+      if (!net.allowed[path[i - 1]][path[i]] || run < m)
+        return -std::numeric_limits<double>::infinity();
+      v -= net.switch_cost;
+      run = 0;
+    }
+    ++run;
+    v += scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(path[i]));
+  }
+  return run < m ? -std::numeric_limits<double>::infinity() : v;
+}
+
+Eigen::MatrixXd brute_force(const Eigen::MatrixXd& scores, const DecoderNetwork& net) {
+  const auto n = static_cast<std::size_t>(scores.rows());
+  const std::size_t S = net.states.size();
+  Eigen::MatrixXd weight = Eigen::MatrixXd::Zero(scores.rows(), scores.cols());
+  std::vector<std::size_t> path(n, 0);
+  double total = 0.0;
+  for (;;) {
+    const double w = std::exp(objective(path, scores, net));
+    total += w;
+    for (std::size_t i = 0; i < n; ++i)
+      weight(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(path[i])) += w;
+    std::size_t i = 0;
+    while (i < n && ++path[i] == S) path[i++] = 0;
+    if (i == n) break;
+  }
+  return weight / total;
+}
+
+Eigen::MatrixXd random_scores(std::size_t n, unsigned seed) {
+  std::mt19937 random(seed);
+  std::normal_distribution<double> gauss(0.0, 1.5);
+  Eigen::MatrixXd s(static_cast<Eigen::Index>(n), 3);
+  for (Eigen::Index i = 0; i < s.rows(); ++i)
+    for (Eigen::Index j = 0; j < 3; ++j) s(i, j) = gauss(random);
+  return s;
+}
+
+TEST(StatePosteriors, EqualTheEnumeratedMarginals) {
+  for (std::size_t min_duration : {1u, 2u, 3u})
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      const Eigen::MatrixXd scores = random_scores(9, seed);
+      const DecoderNetwork net = network(min_duration, 1.0, 2.0);
+      const Eigen::MatrixXd fast = state_posteriors(scores, net);
+      const Eigen::MatrixXd oracle = brute_force(scores, net);
+      EXPECT_LT((fast - oracle).cwiseAbs().maxCoeff(), 1e-12)
+          << "min_duration " << min_duration << " seed " << seed << "\n"
+          << fast << "\n\n"
+          << oracle;
+    }
+}
+
+TEST(StatePosteriors, HardInitialStateAndShortInputs) {
+  DecoderNetwork net = network(4, 0.5, std::numeric_limits<double>::infinity());
+  const Eigen::MatrixXd scores = random_scores(7, 9);
+  EXPECT_LT((state_posteriors(scores, net) - brute_force(scores, net)).cwiseAbs().maxCoeff(),
+            1e-12);
+  // Shorter than the minimum duration: one run, of the initial state.
+  const Eigen::MatrixXd few = random_scores(3, 10);
+  const Eigen::MatrixXd p = state_posteriors(few, net);
+  for (Eigen::Index i = 0; i < p.rows(); ++i) EXPECT_NEAR(p(i, 0), 1.0, 1e-15);
+}
+
+TEST(StatePosteriors, RowsSumToOneAndFollowTheDecodeOnClearEvidence) {
+  const std::vector<std::size_t> truth = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 0, 0, 0};
+  Eigen::MatrixXd scores = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(truth.size()), 3);
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(truth[i])) = 20.0;
+  const DecoderNetwork net = network(2, 5.0, 10.0);
+  const Eigen::MatrixXd p = state_posteriors(scores, net);
+  EXPECT_EQ(decode_states(scores, net), truth);
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    EXPECT_NEAR(p.row(i).sum(), 1.0, 1e-12);
+    EXPECT_GT(p(i, static_cast<Eigen::Index>(truth[static_cast<std::size_t>(i)])), 0.999);
+  }
+  // Long inputs stay finite (log space): 20,000 samples of large scores.
+  const Eigen::MatrixXd big = Eigen::MatrixXd::Constant(20000, 3, 300.0);
+  const Eigen::MatrixXd pb = state_posteriors(big, net);
+  EXPECT_TRUE(pb.allFinite());
+  EXPECT_NEAR(pb.row(10000).sum(), 1.0, 1e-9);
+}
+
+TEST(StatePosteriors, AmbiguousEvidenceIsShared) {
+  // Two states explain the middle equally well; the posterior says so.
+  Eigen::MatrixXd scores = Eigen::MatrixXd::Zero(6, 3);
+  const DecoderNetwork net = network(1, 0.0, 0.0);
+  const Eigen::MatrixXd p = state_posteriors(scores, net);
+  EXPECT_LT((p - brute_force(scores, net)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT(p.minCoeff(), 0.05);
+}
+
+}  // namespace
+}  // namespace contactid

@@ -1,0 +1,295 @@
+// The incremental moving window against the from-scratch per-window fit:
+// small exact checks of the factor, then a 10^6-sample stream of real
+// peg-in-hole rows on which the windows must agree to 1e-9 relative in the
+// estimate, chi^2, R^2 and the column-scaled condition number (the estimate
+// and R^2 where the window's conditioning lets double precision determine
+// them to that: see Disagreement below).
+#include "contactid/window/sliding_window.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/QR>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <random>
+
+#include "contactid/window/window_fit.hpp"
+#include "peg_row_stream.hpp"
+#include "peg_support.hpp"
+#include "window_reference.hpp"
+
+namespace contactid {
+namespace {
+
+using window::RowFactor;
+using window::SlidingWindowQR;
+
+// ASan/UBSan builds run ~10x slower: the long stream is shortened there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kStreamSamples = 100'000;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr std::size_t kStreamSamples = 100'000;
+#else
+constexpr std::size_t kStreamSamples = 1'000'000;
+#endif
+#else
+constexpr std::size_t kStreamSamples = 1'000'000;
+#endif
+
+constexpr double kTolerance = 1e-9;
+
+double relative(double value, double reference) {
+  if (value == reference) return 0.0;  // also both infinite
+  return std::abs(value - reference) / std::abs(reference);
+}
+
+TEST(RowFactor, TriangleReproducesTheGramMatrixAndTheResidual) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01;
+  const Eigen::Index m = 40, k = 5;
+  Eigen::MatrixXd A(m, k);
+  Eigen::VectorXd b(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    for (Eigen::Index j = 0; j < k; ++j)
+      A(i, j) = n01(rng) * std::pow(10.0, static_cast<double>(j));
+    b(i) = n01(rng);
+  }
+  RowFactor f(k);
+  f.add_rows(A, b, {});
+  EXPECT_EQ(f.rows(), static_cast<std::size_t>(m));
+  Eigen::MatrixXd Ab(m, k + 1);
+  Ab << A, b;
+  const Eigen::MatrixXd T = f.triangle();
+  const Eigen::MatrixXd gram = Ab.transpose() * Ab;
+  EXPECT_LT((T.transpose() * T - gram).norm(), 1e-12 * gram.norm());
+  EXPECT_TRUE(T.isUpperTriangular());
+  const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
+  EXPECT_NEAR(window::residual_sum_of_squares(f, x), (b - A * x).squaredNorm(),
+              1e-12 * b.squaredNorm());
+}
+
+TEST(RowFactor, MergingEqualsAddingTheRowsAndPoolsTheKindMoments) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01;
+  const Eigen::Index m = 30, k = 3;
+  Eigen::MatrixXd A = Eigen::MatrixXd::NullaryExpr(m, k, [&] { return n01(rng); });
+  Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(m, [&] { return 5.0 + n01(rng); });
+  std::vector<int> kinds(static_cast<std::size_t>(m));
+  for (std::size_t i = 0; i < kinds.size(); ++i) kinds[i] = static_cast<int>(i % 3) * 2;
+  RowFactor all(k), first(k), second(k);
+  all.add_rows(A, b, kinds);
+  first.add_rows(A.topRows(12), b.head(12), std::span<const int>(kinds).first(12));
+  second.add_rows(A.bottomRows(m - 12), b.tail(m - 12), std::span<const int>(kinds).subspan(12));
+  first.merge(second);
+  EXPECT_EQ(first.rows(), all.rows());
+  const Eigen::MatrixXd Ta = all.triangle(), Tm = first.triangle();
+  EXPECT_LT((Ta.transpose() * Ta - Tm.transpose() * Tm).norm(), 1e-12 * Ta.squaredNorm());
+  EXPECT_NEAR(first.centred_total_sum_of_squares(), all.centred_total_sum_of_squares(), 1e-12);
+  // The same SST as the two-pass definition: about each kind's mean.
+  double sst = 0.0;
+  for (int kind : {0, 2, 4}) {
+    double sum = 0.0, count = 0.0;
+    for (std::size_t i = 0; i < kinds.size(); ++i)
+      if (kinds[i] == kind) sum += b(static_cast<Eigen::Index>(i)), count += 1.0;
+    for (std::size_t i = 0; i < kinds.size(); ++i)
+      if (kinds[i] == kind) sst += std::pow(b(static_cast<Eigen::Index>(i)) - sum / count, 2);
+  }
+  EXPECT_NEAR(all.centred_total_sum_of_squares(), sst, 1e-12 * sst);
+}
+
+TEST(RowFactor, RefusesSizesItCannotHold) {
+  EXPECT_THROW(RowFactor(window::kMaxUnknowns + 1), std::invalid_argument);
+  RowFactor f(2);
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Ones(2, 3);
+  EXPECT_THROW(f.add_rows(A, Eigen::VectorXd::Ones(2), {}), std::invalid_argument);
+  const std::vector<int> bad{0, window::kMaxRowKinds};
+  EXPECT_THROW(f.add_rows(Eigen::MatrixXd::Ones(2, 2), Eigen::VectorXd::Ones(2), bad),
+               std::invalid_argument);
+  EXPECT_THROW(SlidingWindowQR(2, 0), std::invalid_argument);
+}
+
+TEST(SlidingWindowQR, HoldsExactlyTheLastWindowSamples) {
+  // Samples with 0 to 3 rows each, so that row counts and sample counts differ.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01;
+  const Eigen::Index k = 2;
+  const std::size_t W = 7, n = 60;
+  std::vector<Eigen::MatrixXd> As;
+  std::vector<Eigen::VectorXd> bs;
+  std::vector<std::vector<int>> ks;
+  SlidingWindowQR queue(k, W);
+  for (std::size_t s = 0; s < n; ++s) {
+    const Eigen::Index m = static_cast<Eigen::Index>(s % 4);
+    As.push_back(Eigen::MatrixXd::NullaryExpr(m, k, [&] { return n01(rng); }));
+    bs.push_back(Eigen::VectorXd::NullaryExpr(m, [&] { return n01(rng); }));
+    ks.push_back(std::vector<int>(static_cast<std::size_t>(m), static_cast<int>(s % 2)));
+    queue.push(As.back(), bs.back(), ks.back());
+    RowFactor scratch(k);
+    const std::size_t first = s + 1 >= W ? s + 1 - W : 0;
+    for (std::size_t t = first; t <= s; ++t) scratch.add_rows(As[t], bs[t], ks[t]);
+    const RowFactor& held = queue.current();
+    EXPECT_EQ(queue.samples(), s - first + 1);
+    ASSERT_EQ(held.rows(), scratch.rows()) << s;
+    const Eigen::MatrixXd Th = held.triangle(), Ts = scratch.triangle();
+    EXPECT_LT((Th.transpose() * Th - Ts.transpose() * Ts).norm(), 1e-12 * (1.0 + Ts.squaredNorm()))
+        << s;
+    EXPECT_NEAR(held.centred_total_sum_of_squares(), scratch.centred_total_sum_of_squares(),
+                1e-12 * (1.0 + scratch.centred_total_sum_of_squares()))
+        << s;
+  }
+}
+
+// Worst relative disagreements over the compared windows. Where the window
+// is ill-conditioned no double-precision method determines the estimate to
+// 1e-9: the from-scratch fit itself is then as far from an extended-precision
+// solution as from the incremental one (c1 windows reach condition numbers of
+// a few 1e6; the estimate's sensitivity to rounding grows as eps cond^2, the
+// SSR's as eps cond). So: the estimate and R^2 to 1e-9 relative in every
+// window with condition <= kWellConditioned (the paper's acceptance limit is
+// 1e4); in every window, chi^2, the condition number and the unexplained
+// share 1 - R^2 to 1e-9, and the estimate within the double-precision bound
+// 1e-9 + 0.1 eps cond^2 (measured: at most 0.013 eps cond^2).
+constexpr double kWellConditioned = 1e5;
+
+struct Disagreement {
+  double x = 0.0, r2 = 0.0;  // well-conditioned windows
+  double chi2 = 0.0, condition = 0.0, unexplained = 0.0, x_over_bound = 0.0;  // every window
+  double x_ill = 0.0, r2_ill = 0.0;  // the others, for the record
+  std::size_t compared = 0, well_conditioned = 0, rank_mismatches = 0;
+};
+
+// Slides over `samples` samples of the cyclic stream and compares every
+// `stride`-th window with the from-scratch fit of its rows.
+Disagreement compare_over_stream(const test::CyclicRows& stream, std::size_t samples, std::size_t W,
+                                 std::size_t stride) {
+  Disagreement d;
+  const Eigen::Index k = stream.rows().A.cols();
+  SlidingWindowQR queue(k, W);
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  std::vector<int> kinds;
+  for (std::size_t s = 0; s < samples; ++s) {
+    queue.push(stream.A(s), stream.b(s), stream.kinds(s));
+    if (s + 1 < W) continue;
+    const std::size_t start = s + 1 - W;
+    // The windows near the end show what a long stream did to the factors.
+    if (start % stride != 0 && s + 2000 < samples) continue;
+    const RowFactor& factor = queue.current();
+    const window::WindowFit fit = window::fit_window(factor);
+    stream.gather(start, W, A, b, kinds);
+    const test::ScratchFit ref = test::scratch_fit(A, b);
+    ++d.compared;
+    if (fit.rank != ref.rank) ++d.rank_mismatches;
+    // Estimates compared in the column-scaled coordinates the fit works in,
+    // where every unknown counts alike whatever its unit.
+    const Eigen::VectorXd scale = A.colwise().norm().transpose();
+    const Eigen::VectorXd xs = fit.x.cwiseProduct(scale), rs = ref.x.cwiseProduct(scale);
+    const double dx = (xs - rs).norm() / rs.norm();
+    const double r2 = window::centred_r2(factor, fit.x);
+    const double r2_ref = test::scratch_centred_r2(b, b - A * ref.x, kinds);
+    const double dr2 = relative(r2, r2_ref);
+    const double eps = std::numeric_limits<double>::epsilon();
+    d.x_over_bound =
+        std::max(d.x_over_bound, dx / (kTolerance + 0.1 * eps * ref.condition * ref.condition));
+    d.unexplained = std::max(d.unexplained, relative(1.0 - r2, 1.0 - r2_ref));
+    d.chi2 = std::max(d.chi2, relative(fit.chi2, ref.chi2));
+    d.condition = std::max(d.condition, relative(fit.condition, ref.condition));
+    if (ref.condition <= kWellConditioned) {
+      ++d.well_conditioned;
+      d.x = std::max(d.x, dx);
+      d.r2 = std::max(d.r2, dr2);
+    } else {
+      d.x_ill = std::max(d.x_ill, dx);
+      d.r2_ill = std::max(d.r2_ill, dr2);
+    }
+  }
+  return d;
+}
+
+struct StreamCase {
+  const char* name;
+  StateModel (*state)();
+};
+
+class LongStream : public ::testing::TestWithParam<StreamCase> {};
+
+TEST_P(LongStream, EqualsTheFromScratchFitTo1e9Relative) {
+  static const std::vector<PoseMatrix> poses = test::joined_logs(4, 2);
+  const test::CyclicRows stream(state_rows(GetParam().state(), poses));
+  ASSERT_GT(stream.period(), 3000u);
+  const Disagreement d = compare_over_stream(stream, kStreamSamples, 30, 97);
+  EXPECT_GT(d.compared, kStreamSamples / 100);
+  EXPECT_GT(d.well_conditioned, d.compared / 2);
+  EXPECT_EQ(d.rank_mismatches, 0u);
+  EXPECT_LT(d.x, kTolerance);
+  EXPECT_LT(d.r2, kTolerance);
+  EXPECT_LT(d.chi2, kTolerance);
+  EXPECT_LT(d.condition, kTolerance);
+  EXPECT_LT(d.unexplained, kTolerance);
+  EXPECT_LT(d.x_over_bound, 1.0);
+  std::cout << GetParam().name << ": " << d.compared << " windows compared over " << kStreamSamples
+            << " samples, " << d.well_conditioned << " with condition <= 1e5; worst relative x "
+            << d.x << ", R^2 " << d.r2 << ", chi2 " << d.chi2 << ", condition " << d.condition
+            << ", 1 - R^2 " << d.unexplained << "; condition > 1e5: x " << d.x_ill << ", R^2 "
+            << d.r2_ill << "\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(PegInHole, LongStream,
+                         ::testing::Values(StreamCase{"c1", test::c1_tangent},
+                                           StreamCase{"c2", test::c2_tangent},
+                                           StreamCase{"c3", test::c3_tangent},
+                                           StreamCase{"c23", test::c23_tangent}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(MovingWindowFits, EveryWindowOfARunWithPriorRowsMatchesTheScratchFit) {
+  // As likelihood_scores with fixed values: the fixed values' deviations are
+  // extra unknowns tied to 0 by prior rows appended to every window.
+  const auto poses = test::simulated_log(9, 1);
+  const StateRows rows = state_rows(test::c23_tangent(), poses);
+  const Eigen::Index k = rows.A.cols(), np = 2;
+  Eigen::MatrixXd A(rows.A.rows(), k + np);
+  A << rows.A, rows.A.leftCols(np);
+  Eigen::MatrixXd prior = Eigen::MatrixXd::Zero(np, k + np + 1);
+  prior.block(0, k, np, np) << 1.0 / 2e-4, 0.0, 0.3 / 2e-4, 1.0 / 3e-4;
+  const std::size_t W = 30;
+  const auto fits = window::moving_window_fits(A, rows.b, rows.offset, W, &prior);
+  ASSERT_EQ(fits.size(), rows.samples() - W + 1);
+  std::vector<Eigen::VectorXd> xs;
+  double worst_x = 0.0, worst_chi2 = 0.0, worst_condition = 0.0;
+  for (std::size_t j = 0; j < fits.size(); ++j) {
+    const Eigen::Index r0 = rows.offset[j], m = rows.offset[j + W] - r0;
+    Eigen::MatrixXd Ab(m + np, k + np);
+    Ab << A.middleRows(r0, m), prior.leftCols(k + np);
+    Eigen::VectorXd bb(m + np);
+    bb << rows.b.segment(r0, m), prior.col(k + np);
+    const test::ScratchFit ref = test::scratch_fit(Ab, bb);
+    ASSERT_EQ(fits[j].rank, ref.rank) << j;
+    const Eigen::VectorXd scale = Ab.colwise().norm().transpose();
+    worst_x = std::max(worst_x, (Eigen::VectorXd(fits[j].x) - ref.x).cwiseProduct(scale).norm() /
+                                    ref.x.cwiseProduct(scale).norm());
+    worst_chi2 = std::max(worst_chi2, relative(fits[j].chi2, ref.chi2));
+    worst_condition = std::max(worst_condition, relative(fits[j].condition, ref.condition));
+    xs.push_back(fits[j].x);
+  }
+  EXPECT_LT(worst_x, kTolerance);
+  EXPECT_LT(worst_chi2, kTolerance);
+  EXPECT_LT(worst_condition, kTolerance);
+  // R^2 of those estimates on the rows without the prior, as the diagnostics report it.
+  const auto r2 = window::moving_window_r2(A, rows.b, rows.row_kind, rows.offset, W, xs);
+  ASSERT_EQ(r2.size(), fits.size());
+  for (std::size_t j = 0; j < r2.size(); ++j) {
+    const Eigen::Index r0 = rows.offset[j], m = rows.offset[j + W] - r0;
+    const Eigen::VectorXd b = rows.b.segment(r0, m);
+    const double ref = test::scratch_centred_r2(
+        b, b - A.middleRows(r0, m) * xs[j],
+        std::span<const int>(rows.row_kind)
+            .subspan(static_cast<std::size_t>(r0), static_cast<std::size_t>(m)));
+    EXPECT_LT(relative(r2[j], ref), kTolerance) << j;
+  }
+}
+
+}  // namespace
+}  // namespace contactid
