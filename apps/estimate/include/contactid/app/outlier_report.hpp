@@ -21,7 +21,8 @@ OutlierScreen screen_inputs(const TaskConfig& task, const std::vector<Trajectory
                             std::vector<std::vector<PoseMatrix>>& poses, std::ostream& warnings);
 
 /// {"threshold", "screened_samples", "count", "noise": {position_std,
-/// orientation_std, estimated}, "samples": [{"input", "line", "t", "distance"}]}.
+/// orientation_std, estimated}, "samples": [{"input", "sample", "line", "t",
+/// "distance"}]}.
 nlohmann::json outliers_json(const OutlierScreen& screen, const std::vector<Trajectory>& inputs);
 
 /// Gaps in t: steps longer than 3 times the input's median step. They are
