@@ -4,6 +4,7 @@
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -21,6 +22,15 @@ using contactid::sim::kDeg;
 using contactid::sim::SimConfig;
 
 namespace {
+
+// Boost prints a default double with 17 digits ("0.0050000000000000001"); the
+// help shows it as a person would write it.
+template <typename T, typename V>
+po::typed_value<T>* option_with_default(T* target, V value) {
+  std::ostringstream text;
+  text << std::setprecision(10) << static_cast<T>(value);
+  return po::value(target)->default_value(static_cast<T>(value), text.str());
+}
 
 constexpr int kExitWriteFailed = 1;
 constexpr int kExitUsage = 2;
@@ -73,7 +83,7 @@ po::options_description describe_robot(Cli& cli, RobotOptions& r) {
       "base", po::value(&cli.joints.base)->value_name("LINK"), "the chain's first link")(
       "tool", po::value(&cli.joints.tool)->value_name("LINK"),
       "the chain's last link (G = tool link moved by --tool-xyz/--tool-rpy)")(
-      "joint-noise", po::value(&cli.joints.joint_noise)->default_value(0.0),
+      "joint-noise", option_with_default(&cli.joints.joint_noise, 0.0),
       "encoder noise std per joint, rad (m for prismatic joints)")(
       "ik-seed", po::value(&r.ik_seed)->value_name("Q1,Q2,..."),
       "joint values to start the first sample's IK from (rad); picks the arm's branch")(
@@ -127,74 +137,69 @@ po::options_description describe(SimConfig& c, DegreeOptions& d, Cli& cli) {
       "truth,t", po::value(&cli.truth)->value_name("TRUTH.json"), "ground truth to write");
 
   po::options_description sampling("Sampling and noise");
-  sampling.add_options()("seed", po::value(&c.seed)->default_value(c.seed), "noise seed")(
-      "rate", po::value(&c.rate)->default_value(c.rate), "samples per second, (0, 10000]")(
-      "position-noise", po::value(&c.position_noise)->default_value(c.position_noise),
+  sampling.add_options()("seed", option_with_default(&c.seed, c.seed), "noise seed")(
+      "rate", option_with_default(&c.rate, c.rate), "samples per second, (0, 10000]")(
+      "position-noise", option_with_default(&c.position_noise, c.position_noise),
       "position noise std per axis, m")("orientation-noise", po::value<double>(),
                                         "orientation noise std per axis, rad")(
       "orientation-noise-deg", po::value<double>(), "orientation noise std per axis, deg")(
-      "insertions", po::value(&c.insertions)->default_value(c.insertions),
+      "insertions", option_with_default(&c.insertions, c.insertions),
       "insertions, each from its own heading");
 
   po::options_description geometry("Geometry (m)");
-  geometry.add_options()("peg-radius", po::value(&c.peg_radius)->default_value(c.peg_radius), "r")(
-      "peg-length", po::value(&c.peg_length)->default_value(c.peg_length),
-      "L, tool origin to tip face")(
-      "surface-height", po::value(&c.surface_height)->default_value(c.surface_height), "h")(
-      "hole-center-x", po::value(&c.hole_center_x)->default_value(c.hole_center_x), "cx")(
-      "hole-center-y", po::value(&c.hole_center_y)->default_value(c.hole_center_y), "cy")(
+  geometry.add_options()("peg-radius", option_with_default(&c.peg_radius, c.peg_radius), "r")(
+      "peg-length", option_with_default(&c.peg_length, c.peg_length), "L, tool origin to tip face")(
+      "surface-height", option_with_default(&c.surface_height, c.surface_height), "h")(
+      "hole-center-x", option_with_default(&c.hole_center_x, c.hole_center_x), "cx")(
+      "hole-center-y", option_with_default(&c.hole_center_y, c.hole_center_y), "cy")(
       "hole-radius", po::value<double>(), "R_h (default 0.0055)")(
       "clearance-ratio", po::value<double>(), "sets R_h = r (1 + X) instead of --hole-radius");
 
   po::options_description motion("Motion (angles in degrees, times in s)");
-  motion.add_options()("tilt-deg", po::value(&d.tilt)->default_value(c.tilt / kDeg),
+  motion.add_options()("tilt-deg", option_with_default(&d.tilt, c.tilt / kDeg),
                        "c1 mean tilt theta1")(
-      "rocking-deg", po::value(&d.rocking)->default_value(c.rocking_amplitude / kDeg),
+      "rocking-deg", option_with_default(&d.rocking, c.rocking_amplitude / kDeg),
       "c1 tilt rocking amplitude A1")(
-      "rocking-cycles", po::value(&c.rocking_cycles)->default_value(c.rocking_cycles),
-      "c1 rocking cycles n1")("heading-deg", po::value(&d.heading)->default_value(c.heading / kDeg),
+      "rocking-cycles", option_with_default(&c.rocking_cycles, c.rocking_cycles),
+      "c1 rocking cycles n1")("heading-deg", option_with_default(&d.heading, c.heading / kDeg),
                               "approach heading of the first insertion")(
-      "heading-step-deg", po::value(&d.heading_step)->default_value(c.heading_step / kDeg),
+      "heading-step-deg", option_with_default(&d.heading_step, c.heading_step / kDeg),
       "heading change between insertions")(
-      "c1-heading-amplitude-deg",
-      po::value(&d.c1_heading)->default_value(c.c1_heading_amplitude / kDeg),
-      "c1 heading oscillation B1")(
-      "c1-heading-cycles", po::value(&c.c1_heading_cycles)->default_value(c.c1_heading_cycles),
-      "c1 heading cycles m1")(
-      "c2-heading-amplitude-deg",
-      po::value(&d.c2_heading)->default_value(c.c2_heading_amplitude / kDeg),
+      "c1-heading-amplitude-deg", option_with_default(&d.c1_heading, c.c1_heading_amplitude / kDeg),
+      "c1 heading oscillation B1")("c1-heading-cycles",
+                                   option_with_default(&c.c1_heading_cycles, c.c1_heading_cycles),
+                                   "c1 heading cycles m1")(
+      "c2-heading-amplitude-deg", option_with_default(&d.c2_heading, c.c2_heading_amplitude / kDeg),
       "c2 heading oscillation B2 (limited to 0.9 acos(r/R_h))")(
-      "c2-heading-cycles", po::value(&c.c2_heading_cycles)->default_value(c.c2_heading_cycles),
+      "c2-heading-cycles", option_with_default(&c.c2_heading_cycles, c.c2_heading_cycles),
       "c2 heading cycles m2")("approach-distance",
-                              po::value(&c.approach_distance)->default_value(c.approach_distance),
+                              option_with_default(&c.approach_distance, c.approach_distance),
                               "c1 slide length, m")(
-      "lateral-wiggle", po::value(&c.lateral_wiggle)->default_value(c.lateral_wiggle),
+      "lateral-wiggle", option_with_default(&c.lateral_wiggle, c.lateral_wiggle),
       "c1 sideways excursion, m")("c23-start-tilt-deg",
-                                  po::value(&d.c23_start)->default_value(c.c23_start_tilt / kDeg),
+                                  option_with_default(&d.c23_start, c.c23_start_tilt / kDeg),
                                   "tilt where c23 begins (limited to 0.9 acos(r/R_h))")(
-      "end-tilt-deg", po::value(&d.end_tilt)->default_value(c.end_tilt / kDeg),
-      "tilt where c23 ends")("spin-deg-per-s",
-                             po::value(&d.spin)->default_value(c.spin_rate / kDeg),
-                             "spin about the peg axis during c2 and c23")(
-      "spin-in-c1", po::bool_switch(&c.spin_in_c1), "spin during c1 too")(
-      "c1-duration", po::value(&c.c1_duration)->default_value(c.c1_duration), "c1 duration")(
-      "c2-duration", po::value(&c.c2_duration)->default_value(c.c2_duration), "c2 duration")(
-      "c23-duration", po::value(&c.c23_duration)->default_value(c.c23_duration), "c23 duration")(
-      "free-start-duration",
-      po::value(&c.free_start_duration)->default_value(c.free_start_duration),
+      "end-tilt-deg", option_with_default(&d.end_tilt, c.end_tilt / kDeg), "tilt where c23 ends")(
+      "spin-deg-per-s", option_with_default(&d.spin, c.spin_rate / kDeg),
+      "spin about the peg axis during c2 and c23")("spin-in-c1", po::bool_switch(&c.spin_in_c1),
+                                                   "spin during c1 too")(
+      "c1-duration", option_with_default(&c.c1_duration, c.c1_duration), "c1 duration")(
+      "c2-duration", option_with_default(&c.c2_duration, c.c2_duration), "c2 duration")(
+      "c23-duration", option_with_default(&c.c23_duration, c.c23_duration), "c23 duration")(
+      "free-start-duration", option_with_default(&c.free_start_duration, c.free_start_duration),
       "free motion before the first insertion (0: none)")(
       "free-between-duration",
-      po::value(&c.free_between_duration)->default_value(c.free_between_duration),
+      option_with_default(&c.free_between_duration, c.free_between_duration),
       "free motion between insertions (0: none)")(
-      "free-end-duration", po::value(&c.free_end_duration)->default_value(c.free_end_duration),
+      "free-end-duration", option_with_default(&c.free_end_duration, c.free_end_duration),
       "free motion after the last insertion (0: none)")(
-      "free-lift", po::value(&c.free_lift)->default_value(c.free_lift),
+      "free-lift", option_with_default(&c.free_lift, c.free_lift),
       "free motion rise above the higher end, m")(
-      "free-wobble-deg", po::value(&d.wobble)->default_value(c.free_wobble / kDeg),
+      "free-wobble-deg", option_with_default(&d.wobble, c.free_wobble / kDeg),
       "free motion extra rotation, peak")(
-      "retreat-height", po::value(&c.retreat_height)->default_value(c.retreat_height),
+      "retreat-height", option_with_default(&c.retreat_height, c.retreat_height),
       "start/end pose height above the first/last contact pose, m")(
-      "retreat-tilt-deg", po::value(&d.retreat_tilt)->default_value(c.retreat_tilt / kDeg),
+      "retreat-tilt-deg", option_with_default(&d.retreat_tilt, c.retreat_tilt / kDeg),
       "start/end pose rotation off the first/last contact pose");
 
   po::options_description all;

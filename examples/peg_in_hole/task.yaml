@@ -32,9 +32,9 @@ transitions:                    # allowed successors of each state
 incompatible: []                # pairs of contacts that cannot be active together
 segmentation:                   # which state each sample is in (docs/segmentation.md)
   method: likelihood            # likelihood (default) | paper (R^2 acceptance, for comparison)
-  window: 30                    # samples (paper: 30)
+  window: 30                    # samples (paper: 30); or window_seconds: 0.6 for any rate
   alignment: centered           # centered | trailing | leading
-  min_segment_samples: 10       # no run of a state is shorter
+  min_segment_samples: 10       # no run of a state is shorter; or min_segment_seconds: 0.2
   switch_penalty: 50.0          # log-likelihood cost of a change of state
   outlier_scale: 3.0            # spread of residuals no contact explains, in noise stds
   residual_cap: 25.0            # cap on a row's squared normalised residual (outliers)

@@ -2,13 +2,16 @@
 # build; scripts/bench runs it and prints the table of figures and ratios.
 # Timings belong in benchmarks, never in pass/fail checks; the one ctest test
 # below only runs every benchmark once on its real data (the pipeline at its
-# smallest size), so that a benchmark that crashes or throws is caught.
+# smallest size, the scaling benchmarks at their smallest pair), so that a
+# benchmark that crashes or throws is caught.
 find_package(benchmark REQUIRED)
 add_executable(contactid_bench
   bench_window_engine.cpp
   bench_likelihood.cpp
   bench_csv.cpp
-  bench_pipeline.cpp)
+  bench_pipeline.cpp
+  bench_stream.cpp
+  bench_scaling.cpp)
 target_link_libraries(contactid_bench PRIVATE
   contactid_core contactid_registry contactid_pegsim benchmark::benchmark_main)
 target_include_directories(contactid_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
@@ -23,5 +26,5 @@ if(plugin_targets)
 endif()
 add_test(NAME Bench.EveryBenchmarkRunsToTheEnd
   COMMAND contactid_bench
-    "--benchmark_filter=BM_Engine|BM_Network|BM_Likelihood|BM_ParsePoseCsv|BM_Pipeline/2/"
+    "--benchmark_filter=BM_Engine|BM_Network|BM_Likelihood|BM_ParsePoseCsv|BM_Pipeline/2/|BM_PipelineScaling/1/2/|BM_EstimateScaling/1/2$|BM_StreamLatency"
     --benchmark_min_time=0.01)

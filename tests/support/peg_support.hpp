@@ -33,6 +33,13 @@ inline StateModel state(std::string name,
   return s;
 }
 
+/// examples/peg_in_hole/task.yaml, read once.
+inline const TaskConfig& example_task() {
+  static const TaskConfig task =
+      load_task_config(std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole/task.yaml");
+  return task;
+}
+
 /// Every state of `task`, its contacts bound to the plugins the task names.
 inline std::vector<StateModel> task_states(const TaskConfig& task) {
   std::vector<StateModel> states;

@@ -11,11 +11,13 @@
 #include "contactid/app/report_launch.hpp"
 #include "contactid/app/result_output.hpp"
 #include "contactid/app/segmentation_output.hpp"
+#include "contactid/app/stream_mode.hpp"
 #include "contactid/app/task_binding.hpp"
 #include "contactid/errors.hpp"
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/io/pose_io.hpp"
 #include "contactid/robot/joint_input.hpp"
+#include "contactid/task/sample_durations.hpp"
 
 namespace po = boost::program_options;
 using namespace contactid;
@@ -37,6 +39,9 @@ struct Options {
   std::string tool;    ///< the chain's last link
   bool use_labels = false;
   bool list_plugins = false;
+  bool stream = false;    ///< --stream: poses from stdin, JSON lines out (docs/streaming.md)
+  std::string prior;      ///< with --stream: RESULT.json of an offline run
+  std::size_t every = 1;  ///< with --stream: a line every Nth sample
 };
 
 /// The joint-input summary in RESULT.json (key "robot").
@@ -116,6 +121,13 @@ int run(const Options& opt) {
   std::vector<std::vector<PoseMatrix>> poses;
   for (const auto& t : inputs) poses.push_back(to_matrices(t));
   const OutlierScreen screen = app::screen_inputs(task, inputs, poses, std::cerr);
+  if (task.segmentation.window_seconds || task.segmentation.min_segment_seconds) {
+    const double period = common_sample_period(inputs);
+    task.segmentation = at_sample_period(task.segmentation, period);
+    std::cout << "sampled every " << period << " s: window " << task.segmentation.window
+              << " samples, segments of at least " << task.segmentation.min_segment_samples
+              << " samples\n";
+  }
   const EstimationOptions options = estimation_options(task);
 
   EstimationResult result;
@@ -203,6 +215,7 @@ int main(int argc, char** argv) {
       "                          --output RESULT.json [--segmentation SEG.csv] [--plugins DIR]\n"
       "                          [--truth TRUTH.json] [--report DIR]\n"
       "       joint logs: add --robot ROBOT.urdf --base LINK --tool LINK, --input JOINTS.csv\n"
+      "       streaming:  --stream --task TASK.yaml [--prior RESULT.json] [--every N] < POSES.csv\n"
       "Exit codes: 0 ok, 2 usage, 3 bad input data, 4 bad task config, 5 not identifiable,\n"
       "            6 plugin error, 7 mode not available, 8 report failed (after the outputs\n"
       "            are written), 1 internal error.\nOptions");
@@ -229,7 +242,14 @@ int main(int argc, char** argv) {
       "with --robot: the chain's last link (G, after robot.tool_offset of the task)")(
       "list-plugins", po::bool_switch(&opt.list_plugins),
       "list the plugins found, from where, and those refused, then exit")(
-      "config", po::value(&config_file), "file of option=value lines (same names as above)");
+      "config", po::value(&config_file), "file of option=value lines (same names as above)")(
+      "stream", po::bool_switch(&opt.stream),
+      "read pose CSV lines from standard input (or the one --input) as they arrive and write\n"
+      "one JSON line per sample: state, causal posterior, estimates (docs/streaming.md)")(
+      "prior", po::value(&opt.prior),
+      "with --stream: RESULT.json of an offline run; its estimates are held while scoring\n"
+      "and updated by the stream")("every", po::value(&opt.every),
+                                   "with --stream: a JSON line for every Nth sample only");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -251,7 +271,24 @@ int main(int argc, char** argv) {
       std::cout << kVersion << " (plugin ABI " << kPluginAbiVersion << ")\n";
       return app::kOk;
     }
-    if (!opt.list_plugins) {
+    if (opt.stream) {
+      std::string problem;
+      if (opt.task.empty()) problem = "--stream needs --task TASK.yaml";
+      if (opt.inputs.size() > 1) problem = "--stream reads one stream (at most one --input)";
+      if (!opt.robot.empty() || opt.use_labels || !opt.output.empty() || !opt.report.empty())
+        problem =
+            "--stream writes JSON lines to stdout; --robot, --use-labels, --output and "
+            "--report apply to file input only";
+      if (opt.every == 0) problem = "--every must be at least 1";
+      if (!problem.empty()) {
+        std::cerr << "contactid-estimate: " << problem << " (see --help)\n";
+        return app::kUsageError;
+      }
+    } else if (!opt.prior.empty() || vm.count("every")) {
+      std::cerr << "contactid-estimate: --prior and --every need --stream (see --help)\n";
+      return app::kUsageError;
+    }
+    if (!opt.list_plugins && !opt.stream) {
       std::string missing;
       if (opt.task.empty()) missing += " --task";
       if (opt.inputs.empty()) missing += " --input";
@@ -270,6 +307,10 @@ int main(int argc, char** argv) {
     return app::kUsageError;
   }
   try {
+    if (opt.stream)
+      return app::run_stream({opt.task, opt.prior, opt.inputs.empty() ? "" : opt.inputs.front(),
+                              opt.plugin_dirs, opt.every},
+                             std::cout, std::cerr);
     if (!opt.report.empty() && opt.segmentation.empty())
       opt.segmentation = app::report_segmentation_path(opt.report);
     return run(opt);

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "contactid/task/sample_durations.hpp"
 #include "json_number.hpp"
 
 namespace contactid::app {
@@ -68,22 +69,17 @@ nlohmann::json time_gaps_json(const std::vector<Trajectory>& inputs, std::ostrea
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     const auto& samples = inputs[k].samples;
     if (samples.size() < 3) continue;
-    std::vector<double> steps;
-    for (std::size_t i = 1; i < samples.size(); ++i)
-      steps.push_back(samples[i].t - samples[i - 1].t);
-    std::vector<double> sorted = steps;
-    auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
-    std::nth_element(sorted.begin(), mid, sorted.end());
-    const double median = *mid;
+    const double median = *median_step(inputs[k]);
     for (std::size_t i = 1; i < samples.size(); ++i) {
-      if (!(steps[i - 1] > kGapFactor * median)) continue;
+      const double step = samples[i].t - samples[i - 1].t;
+      if (!(step > kGapFactor * median)) continue;
       gaps.push_back({{"input", k},
                       {"line", samples[i].line},
                       {"t_before", json_number(samples[i - 1].t)},
                       {"t_after", json_number(samples[i].t)},
-                      {"seconds", json_number(steps[i - 1])}});
-      warnings << "warning: " << inputs[k].source << ':' << samples[i].line << ": a gap of "
-               << steps[i - 1] << " s before this sample (the median step is " << median
+                      {"seconds", json_number(step)}});
+      warnings << "warning: " << inputs[k].source << ':' << samples[i].line << ": a gap of " << step
+               << " s before this sample (the median step is " << median
                << " s); windows span it\n";
     }
   }

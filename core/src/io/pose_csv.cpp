@@ -1,6 +1,7 @@
 // parse_pose_csv: the header decides which field of a row feeds which value;
 // rows are then read as views into the text, so only labels allocate.
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,39 @@ CsvHeader parse_header(std::string_view line, const std::string& source, std::si
   return header;
 }
 
+// One data row (not blank): its fields by the header's roles, the numbers
+// and the validity rules. `label` receives the label when the header has one.
+PoseSample read_row(std::string_view line, std::size_t number, const CsvHeader& header,
+                    std::size_t header_line, const std::string& source, const PoseSample* previous,
+                    std::string* label) {
+  const std::size_t columns = header.roles.size();
+  std::array<CsvField, kRoleCount> picked{};
+  std::size_t count = 0;
+  CsvFieldReader reader(line, source, number);
+  CsvField field;
+  while (reader.next(field)) {
+    if (count < columns && header.roles[count] != kIgnored) picked[header.roles[count]] = field;
+    ++count;
+  }
+  if (count != columns) {
+    throw InputError(source, number,
+                     "row has " + std::to_string(count) + " fields but the header (line " +
+                         std::to_string(header_line) + ") has " + std::to_string(columns));
+  }
+
+  PoseSample sample;
+  sample.line = number;
+  auto value = [&](std::size_t role) {
+    return detail::parse_number(picked[role].text, kRequired[role], source, number);
+  };
+  sample.t = value(0);
+  for (std::size_t k = 0; k < 3; ++k) sample.p[k] = value(1 + k);
+  for (std::size_t k = 0; k < 4; ++k) sample.q[k] = value(4 + k);
+  detail::validate_sample(sample, previous, source);
+  if (label) *label = detail::unescape_csv(picked[kLabelRole]);
+  return sample;
+}
+
 // The parser proper; its public wrapper adds the truncation note.
 Trajectory read_csv(std::string_view text, const std::string& source) {
   Trajectory trajectory;
@@ -90,7 +124,6 @@ Trajectory read_csv(std::string_view text, const std::string& source) {
   if (!have_header) throw InputError(source, 0, "no pose samples (empty file)");
   const std::size_t header_line = lines.number();
   const CsvHeader header = parse_header(line, source, header_line);
-  const std::size_t columns = header.roles.size();
 
   const std::size_t capacity = detail::count_lines(text);
   trajectory.samples.reserve(capacity);
@@ -98,33 +131,10 @@ Trajectory read_csv(std::string_view text, const std::string& source) {
 
   while (lines.next(line)) {
     if (detail::is_blank(line)) continue;
-    const std::size_t number = lines.number();
-    std::array<CsvField, kRoleCount> picked{};
-    std::size_t count = 0;
-    CsvFieldReader reader(line, source, number);
-    CsvField field;
-    while (reader.next(field)) {
-      if (count < columns && header.roles[count] != kIgnored) picked[header.roles[count]] = field;
-      ++count;
-    }
-    if (count != columns) {
-      throw InputError(source, number,
-                       "row has " + std::to_string(count) + " fields but the header (line " +
-                           std::to_string(header_line) + ") has " + std::to_string(columns));
-    }
-
-    PoseSample sample;
-    sample.line = number;
-    auto value = [&](std::size_t role) {
-      return detail::parse_number(picked[role].text, kRequired[role], source, number);
-    };
-    sample.t = value(0);
-    for (std::size_t k = 0; k < 3; ++k) sample.p[k] = value(1 + k);
-    for (std::size_t k = 0; k < 4; ++k) sample.q[k] = value(4 + k);
-    detail::validate_sample(
-        sample, trajectory.samples.empty() ? nullptr : &trajectory.samples.back(), source);
-    trajectory.samples.push_back(sample);
-    if (header.has_label) trajectory.labels.push_back(detail::unescape_csv(picked[kLabelRole]));
+    trajectory.samples.push_back(
+        read_row(line, lines.number(), header, header_line, source,
+                 trajectory.samples.empty() ? nullptr : &trajectory.samples.back(),
+                 header.has_label ? &trajectory.labels.emplace_back() : nullptr));
   }
 
   detail::require_samples(trajectory, "only a header, on line " + std::to_string(header_line));
@@ -132,6 +142,41 @@ Trajectory read_csv(std::string_view text, const std::string& source) {
 }
 
 }  // namespace
+
+struct PoseCsvLineReader::Header : CsvHeader {
+  std::size_t line = 0;
+};
+
+PoseCsvLineReader::PoseCsvLineReader(std::string source) : source_(std::move(source)) {}
+PoseCsvLineReader::~PoseCsvLineReader() = default;
+
+bool PoseCsvLineReader::feed(std::string_view line, PoseSample& sample) {
+  ++number_;
+  if (number_ == 1) line = detail::strip_bom(line);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (detail::is_blank(line)) return false;
+  if (!header_) {
+    header_ = std::make_unique<Header>();
+    static_cast<CsvHeader&>(*header_) = parse_header(line, source_, number_);
+    header_->line = number_;
+    return false;
+  }
+  sample = read_row(line, number_, *header_, header_->line, source_,
+                    have_previous_ ? &previous_ : nullptr, header_->has_label ? &label_ : nullptr);
+  previous_ = sample;
+  have_previous_ = true;
+  return true;
+}
+
+bool PoseCsvLineReader::has_label() const { return header_ && header_->has_label; }
+
+void PoseCsvLineReader::finish() const {
+  if (!header_) throw InputError(source_, 0, "no pose samples (empty file)");
+  if (!have_previous_)
+    throw InputError(
+        source_, 0,
+        "no pose samples (only a header, on line " + std::to_string(header_->line) + ")");
+}
 
 Trajectory parse_pose_csv(std::string_view text, const std::string& source) {
   try {

@@ -33,6 +33,34 @@ void check_shapes(const Eigen::MatrixXd& scores, const DecoderNetwork& network) 
 
 }  // namespace
 
+void forward_first(std::span<const double> scores, const DecoderNetwork& network, std::size_t chain,
+                   std::span<double> alpha) {
+  const std::size_t S = network.states.size(), m = chain;
+  auto at = [m](std::size_t s, std::size_t k) { return s * m + k; };
+  std::fill(alpha.begin(), alpha.end(), kImpossible);
+  for (std::size_t s = 0; s < S; ++s)
+    alpha[at(s, 0)] = (std::isnan(scores[s]) ? kImpossible : scores[s]) -
+                      (s == network.initial ? 0.0 : network.initial_cost);
+}
+
+void forward_next(std::span<const double> previous, std::span<const double> scores,
+                  const DecoderNetwork& network, std::size_t chain, std::span<double> alpha) {
+  const std::size_t S = network.states.size(), m = chain;
+  auto at = [m](std::size_t s, std::size_t k) { return s * m + k; };
+  const double* a = previous.data();
+  double* here = alpha.data();
+  for (std::size_t s = 0; s < S; ++s) {
+    const double own = std::isnan(scores[s]) ? kImpossible : scores[s];
+    double enter = m == 1 ? a[at(s, 0)] : kImpossible;
+    for (std::size_t p = 0; p < S; ++p)
+      if (p != s && network.allowed[p][s])
+        enter = log_add(enter, a[at(p, m - 1)] - network.switch_cost);
+    here[at(s, 0)] = enter + own;
+    for (std::size_t k = 1; k + 1 < m; ++k) here[at(s, k)] = a[at(s, k - 1)] + own;
+    if (m >= 2) here[at(s, m - 1)] = log_add(a[at(s, m - 1)], a[at(s, m - 2)]) + own;
+  }
+}
+
 Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network) {
   const std::size_t S = network.states.size();
   const auto n = static_cast<std::size_t>(scores.rows());
@@ -46,23 +74,16 @@ Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNet
   // suffixes after i) is kept for one sample at a time: the marginals are
   // taken on the way back, so memory is one alpha per sample and sub-state.
   std::vector<double> alpha(n * X, kImpossible);
-  for (std::size_t s = 0; s < S; ++s)
-    alpha[at(s, 0)] = score_of(scores, 0, s) - (s == network.initial ? 0.0 : network.initial_cost);
-  for (std::size_t i = 1; i < n; ++i) {
-    const auto ii = static_cast<Eigen::Index>(i);
-    const double* a = &alpha[(i - 1) * X];
-    double* here = &alpha[i * X];
-    for (std::size_t s = 0; s < S; ++s) {
-      const double own = score_of(scores, ii, s);
-      double enter = m == 1 ? a[at(s, 0)] : kImpossible;
-      for (std::size_t p = 0; p < S; ++p)
-        if (p != s && network.allowed[p][s])
-          enter = log_add(enter, a[at(p, m - 1)] - network.switch_cost);
-      here[at(s, 0)] = enter + own;
-      for (std::size_t k = 1; k + 1 < m; ++k) here[at(s, k)] = a[at(s, k - 1)] + own;
-      if (m >= 2) here[at(s, m - 1)] = log_add(a[at(s, m - 1)], a[at(s, m - 2)]) + own;
-    }
-  }
+  std::vector<double> row(S);
+  auto row_of = [&](std::size_t i) {
+    for (std::size_t s = 0; s < S; ++s)
+      row[s] = scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(s));
+    return std::span<const double>(row);
+  };
+  forward_first(row_of(0), network, m, std::span<double>(alpha.data(), X));
+  for (std::size_t i = 1; i < n; ++i)
+    forward_next(std::span<const double>(&alpha[(i - 1) * X], X), row_of(i), network, m,
+                 std::span<double>(&alpha[i * X], X));
   Eigen::MatrixXd out =
       Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(S));
   auto take_marginals = [&](std::size_t i, const std::vector<double>& beta) {

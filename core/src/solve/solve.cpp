@@ -9,6 +9,8 @@
 #include <map>
 #include <set>
 
+#include "row_blocks.hpp"
+
 namespace contactid {
 
 double Solution::std_of(std::size_t i) const {
@@ -114,19 +116,43 @@ bool mixed_ls_tls(const LinearSystem& sys, Eigen::VectorXd& x) {
 }
 
 // bread = (Z^T A)^-1 (Z = A for LS); the rows of Z score the residuals.
-Eigen::MatrixXd covariance_of(const LinearSystem& sys, const Eigen::MatrixXd& Z,
-                              const Eigen::MatrixXd& bread, const Eigen::VectorXd& e,
-                              std::size_t samples, std::string& method) {
+// A sample's score is zero outside the columns of its rows' blocks, so the
+// meat takes its outer product there only (the same sums as over all
+// columns: the terms left out are zeros).
+Eigen::MatrixXd covariance_of(const LinearSystem& sys,
+                              const std::vector<solve_detail::RowBlock>& blocks,
+                              const Eigen::MatrixXd& Z, const Eigen::MatrixXd& bread,
+                              const Eigen::VectorXd& e, std::size_t samples, std::string& method) {
   const Eigen::Index n = sys.cols();
   const double m = static_cast<double>(sys.rows());
   if (samples >= 2 * static_cast<std::size_t>(n + 1)) {
     Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(n, n);
     Eigen::VectorXd score = Eigen::VectorXd::Zero(n);
-    for (Eigen::Index i = 0; i < sys.rows(); ++i) {
-      score += Z.row(i).transpose() * e(i);
-      if (i + 1 == sys.rows() || sys.row_sample[i + 1] != sys.row_sample[i]) {
-        meat.noalias() += score * score.transpose();
-        score.setZero();
+    std::vector<unsigned char> in_score(static_cast<std::size_t>(n), 0);
+    std::vector<Eigen::Index> cols;
+    for (const auto& block : blocks) {
+      for (Eigen::Index j : block.columns)
+        if (!in_score[static_cast<std::size_t>(j)]) {
+          in_score[static_cast<std::size_t>(j)] = 1;
+          cols.push_back(j);
+        }
+      for (Eigen::Index i = block.first; i < block.first + block.count; ++i) {
+        for (Eigen::Index j : block.columns) score(j) += Z(i, j) * e(i);
+        if (i + 1 == sys.rows() || sys.row_sample[i + 1] != sys.row_sample[i]) {
+          std::sort(cols.begin(), cols.end());
+          const Eigen::VectorXd s = score(cols);
+          meat(cols, cols) += s * s.transpose();
+          for (Eigen::Index j : cols) {
+            score(j) = 0.0;
+            in_score[static_cast<std::size_t>(j)] = 0;
+          }
+          cols.clear();
+          if (i + 1 < block.first + block.count)
+            for (Eigen::Index j : block.columns) {
+              in_score[static_cast<std::size_t>(j)] = 1;
+              cols.push_back(j);
+            }
+        }
       }
     }
     const double g = static_cast<double>(samples);
@@ -135,8 +161,8 @@ Eigen::MatrixXd covariance_of(const LinearSystem& sys, const Eigen::MatrixXd& Z,
     return cr1 * bread * meat * bread.transpose();
   }
   method = "classical";
-  return e.squaredNorm() / (m - static_cast<double>(n)) * bread * (Z.transpose() * Z) *
-         bread.transpose();
+  return e.squaredNorm() / (m - static_cast<double>(n)) * bread *
+         solve_detail::block_cross(blocks, Z, Z) * bread.transpose();
 }
 
 }  // namespace
@@ -153,10 +179,22 @@ Eigen::VectorXd column_scale(const Eigen::MatrixXd& A) {
 
 // QR of D Z^T A D, D = diag(1 / scale): the column scaling keeps the IV normal
 // matrix as well conditioned as the problem allows. x = D qr.solve(D Z^T b).
-Eigen::ColPivHouseholderQR<Eigen::MatrixXd> scaled_iv_qr(const LinearSystem& sys,
-                                                         const Eigen::VectorXd& scale) {
+Eigen::ColPivHouseholderQR<Eigen::MatrixXd> scaled_iv_qr(
+    const LinearSystem& sys, const std::vector<solve_detail::RowBlock>& blocks,
+    const Eigen::VectorXd& scale) {
   const Eigen::MatrixXd Ds = scale.cwiseInverse().asDiagonal();
-  return Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(Ds * (sys.Z.transpose() * sys.A) * Ds);
+  return Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(
+      Ds * solve_detail::block_cross(blocks, sys.Z, sys.A) * Ds);
+}
+
+bool has_instruments(const LinearSystem& sys) {
+  return sys.Z.rows() == sys.A.rows() && sys.Z.cols() == sys.A.cols();
+}
+
+// The row blocks of A and, where present, Z (they share one zero pattern).
+std::vector<solve_detail::RowBlock> blocks_of(const LinearSystem& sys) {
+  if (has_instruments(sys)) return solve_detail::row_blocks({&sys.A, &sys.Z});
+  return solve_detail::row_blocks({&sys.A});
 }
 
 // Share of A^T A that the noise in A makes up, in the worst direction: the
@@ -164,11 +202,15 @@ Eigen::ColPivHouseholderQR<Eigen::MatrixXd> scaled_iv_qr(const LinearSystem& sys
 // the rows minus their instruments (A_i - (A_{i-1} + A_{i+1}) / 2 has 3/2 of a
 // row's noise variance and, at these sampling rates, almost none of the
 // motion). This is also the relative attenuation bias of LS in that direction.
-double regressor_noise_share(const LinearSystem& sys, const Eigen::MatrixXd& As,
-                             const Eigen::VectorXd& scale, Eigen::VectorXd* direction) {
-  const Eigen::MatrixXd Ds = (sys.A - sys.Z) * scale.cwiseInverse().asDiagonal();
-  const Eigen::MatrixXd S = Ds.transpose() * Ds / 1.5;
-  const Eigen::MatrixXd G = As.transpose() * As;
+// G = As^T As is taken from the triangular factor of As (the same matrix).
+double regressor_noise_share(const LinearSystem& sys,
+                             const std::vector<solve_detail::RowBlock>& blocks,
+                             const Eigen::MatrixXd& As_factor, const Eigen::VectorXd& scale,
+                             Eigen::VectorXd* direction) {
+  const Eigen::MatrixXd D = scale.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd S =
+      D * solve_detail::block_gram_of_difference(blocks, sys.A, sys.Z) * D / 1.5;
+  const Eigen::MatrixXd G = As_factor.transpose() * As_factor;
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(S, G);
   if (ges.info() != Eigen::Success) return 0.0;
   const Eigen::Index last = ges.eigenvalues().size() - 1;
@@ -182,10 +224,16 @@ Eigen::MatrixXd estimate_gain(const LinearSystem& sys, const SolveOptions& optio
                               const Eigen::MatrixXd& rhs) {
   const Eigen::VectorXd scale = column_scale(sys.A);
   const Eigen::MatrixXd Ds = scale.cwiseInverse().asDiagonal();
+  const auto blocks = blocks_of(sys);
   if (options.estimator == Estimator::iv && sys.Z.rows() == sys.A.rows())
-    return Ds * scaled_iv_qr(sys, scale).solve(Ds * (sys.Z.transpose() * rhs));
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(sys.A * Ds);
-  return Ds * qr.solve(rhs);
+    return Ds * scaled_iv_qr(sys, blocks, scale)
+                    .solve(Ds * solve_detail::block_cross_dense(blocks, sys.Z, rhs));
+  // LS: [A rhs] = Q T, so the least-squares solution of A D y = rhs is that
+  // of T_A D y = Q_A^T rhs (T_A has A's column norms: the same pivots).
+  const Eigen::Index n = sys.cols();
+  const Eigen::MatrixXd T = solve_detail::triangular_factor(blocks, sys.A, rhs);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(T.topLeftCorner(n, n) * Ds);
+  return Ds * qr.solve(T.topRightCorner(n, rhs.cols()));
 }
 
 Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
@@ -203,16 +251,23 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
     return sol;
   }
 
+  // [A b] = Q T (T square): A's singular values and right singular vectors
+  // are T_A's, and Q_A^T b is T's last column, so no SVD needs the tall A.
+  const auto blocks = blocks_of(sys);
+  const Eigen::MatrixXd T = solve_detail::triangular_factor(blocks, sys.A, sys.b);
+  const Eigen::MatrixXd TA = T.topLeftCorner(n, n);
+  const Eigen::VectorXd Qtb = T.col(n).head(n);
+
   // Unscaled singular values decide the rank (see header).
-  Eigen::JacobiSVD<Eigen::MatrixXd> raw(sys.A, Eigen::ComputeThinV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> raw(TA, Eigen::ComputeThinV);
   const Eigen::VectorXd& sr = raw.singularValues();
   for (Eigen::Index i = 0; i < n; ++i)
     if (!(sr(i) > options.rank_tolerance * sr(0)))
       sol.unidentifiable.push_back(describe_direction(raw.matrixV().col(i), sys.unknowns));
 
   const Eigen::VectorXd scale = column_scale(sys.A);
-  const Eigen::MatrixXd As = sys.A * scale.cwiseInverse().asDiagonal();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(As, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::MatrixXd As_factor = TA * scale.cwiseInverse().asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(As_factor, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd.singularValues();
   sol.condition_number = s(n - 1) > 0 ? s(0) / s(n - 1) : std::numeric_limits<double>::infinity();
   if (!sol.unidentifiable.empty()) {
@@ -222,9 +277,9 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
     return sol;
   }
 
-  if (sys.Z.rows() == m && sys.Z.cols() == n) {
+  if (has_instruments(sys)) {
     Eigen::VectorXd worst;
-    sol.regressor_noise_share = regressor_noise_share(sys, As, scale, &worst);
+    sol.regressor_noise_share = regressor_noise_share(sys, blocks, As_factor, scale, &worst);
     if (sol.regressor_noise_share > options.max_regressor_noise_share) {
       char buf[200];
       std::snprintf(buf, sizeof buf,
@@ -240,17 +295,17 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
   }
   Eigen::VectorXd x =
       scale.cwiseInverse().asDiagonal() *
-      (svd.matrixV() * (s.cwiseInverse().asDiagonal() * (svd.matrixU().transpose() * sys.b)));
+      (svd.matrixV() * (s.cwiseInverse().asDiagonal() * (svd.matrixU().transpose() * Qtb)));
   if (options.estimator == Estimator::tls) {
     Eigen::VectorXd xt;
     if (mixed_ls_tls(sys, xt) && xt.allFinite()) x = xt;
   }
-  const bool iv = options.estimator == Estimator::iv && sys.Z.rows() == m && sys.Z.cols() == n;
+  const bool iv = options.estimator == Estimator::iv && has_instruments(sys);
   Eigen::MatrixXd ZtA_inv;
   if (iv) {
     const Eigen::MatrixXd Ds = scale.cwiseInverse().asDiagonal();
-    const auto qr = scaled_iv_qr(sys, scale);
-    x = Ds * qr.solve(Ds * (sys.Z.transpose() * sys.b));
+    const auto qr = scaled_iv_qr(sys, blocks, scale);
+    x = Ds * qr.solve(Ds * solve_detail::block_cross_dense(blocks, sys.Z, sys.b));
     ZtA_inv = Ds * qr.inverse() * Ds;
   }
   const Eigen::VectorXd e = sys.b - sys.A * x;
@@ -259,13 +314,13 @@ Solution solve_system(const LinearSystem& sys, const SolveOptions& options) {
 
   Eigen::MatrixXd cov;
   if (iv) {
-    cov = covariance_of(sys, sys.Z, ZtA_inv, e, sol.samples, sol.covariance_method);
+    cov = covariance_of(sys, blocks, sys.Z, ZtA_inv, e, sol.samples, sol.covariance_method);
   } else {
     // (A^T A)^-1 through the scaled SVD, better conditioned than forming A^T A.
     const Eigen::MatrixXd Vs = scale.cwiseInverse().asDiagonal() * svd.matrixV();
     const Eigen::MatrixXd AtA_inv =
         Vs * s.array().square().inverse().matrix().asDiagonal() * Vs.transpose();
-    cov = covariance_of(sys, sys.A, AtA_inv, e, sol.samples, sol.covariance_method);
+    cov = covariance_of(sys, blocks, sys.A, AtA_inv, e, sol.samples, sol.covariance_method);
   }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
   for (Eigen::Index i = 0; i < n; ++i)

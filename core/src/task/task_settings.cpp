@@ -1,6 +1,7 @@
 // Reading of the `segmentation:` and `estimation:` blocks. Each value is range
 // checked here, so the engines can trust the settings they are given.
 #include <cmath>
+#include <map>
 #include <optional>
 
 #include "task_reading.hpp"
@@ -91,11 +92,22 @@ void read_noise(Context& ctx, const Entry& section, std::optional<NoiseSettings>
 }
 
 void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings& out) {
-  static const std::vector<std::string> keys = {
-      "method",          "window",       "alignment",           "r2_threshold",
-      "condition_limit", "estimator",    "min_segment_samples", "switch_penalty",
-      "outlier_scale",   "residual_cap", "max_iterations"};
+  static const std::vector<std::string> keys = {"method",
+                                                "window",
+                                                "window_seconds",
+                                                "alignment",
+                                                "r2_threshold",
+                                                "condition_limit",
+                                                "estimator",
+                                                "min_segment_samples",
+                                                "min_segment_seconds",
+                                                "switch_penalty",
+                                                "outlier_scale",
+                                                "residual_cap",
+                                                "max_iterations"};
+  std::map<std::string, std::size_t> line_of;
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
+    line_of[e.key] = e.line;
     if (e.key == "method") {
       if (auto i = read_choice(ctx, e.value, e.line, e.path, kSegmentationMethods))
         out.method = static_cast<SegmentationMethod>(*i);
@@ -117,6 +129,14 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
     } else if (e.key == "window") {
       // One sample cannot be fitted and leaves no residual to judge.
       if (auto n = read_count(ctx, e, 2, "a window needs at least 2 samples")) out.window = *n;
+    } else if (e.key == "window_seconds") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 0.0 && std::isfinite(x); }, "must be positive"))
+        out.window_seconds = *v;
+    } else if (e.key == "min_segment_seconds") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 0.0 && std::isfinite(x); }, "must be positive"))
+        out.min_segment_seconds = *v;
     } else if (e.key == "alignment") {
       if (auto i = read_choice(ctx, e.value, e.line, e.path, kAlignments))
         out.alignment = static_cast<WindowAlignment>(*i);
@@ -136,6 +156,13 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
       if (auto n = read_count(ctx, e, 1, "must be at least 1")) out.min_segment_samples = *n;
     }
   }
+  // Both forms of one duration would leave the reader to guess which wins.
+  for (const auto& [samples, seconds] : {std::pair{"window", "window_seconds"},
+                                         std::pair{"min_segment_samples", "min_segment_seconds"}})
+    if (line_of.count(samples) && line_of.count(seconds))
+      ctx.problems.error(
+          line_of[seconds], section.path + "." + seconds,
+          std::string("give either '") + samples + "' (samples) or '" + seconds + "', not both");
 }
 
 void read_estimation(Context& ctx, const Entry& section, EstimationSettings& out) {

@@ -86,6 +86,50 @@ TEST(EstimateCli, ThreeInputsAreTrialsOfOnePegAndHole) {
   EXPECT_EQ(header, "input,t,state");
 }
 
+// The example task with its window and shortest segment in seconds.
+std::string task_in_seconds() {
+  std::ifstream in(kExample + "/task.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"  window: 30", "  window_seconds: 0.6"},
+        {"  min_segment_samples: 10", "  min_segment_seconds: 0.2"}}) {
+    const auto at = yaml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) yaml.replace(at, from.size(), to);
+  }
+  const std::string path = tmp("task_seconds.yaml");
+  std::ofstream(path) << yaml;
+  return path;
+}
+
+TEST(EstimateCli, WindowInSecondsIsResolvedAtTheInputRate) {
+  const CliRun r = run_cli("--task " + task_in_seconds() + " --input " + kExample +
+                           "/insertion.csv --use-labels --output " + tmp("R.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("sampled every 0.02 s: window 30 samples, segments of at least 10 samples"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(EstimateCli, WindowInSecondsRefusesInputsOfTwoRates) {
+  // The example at half its rate: every other sample.
+  std::ifstream in(kExample + "/insertion.csv");
+  const std::string slow = tmp("half_rate.csv");
+  std::ofstream out(slow);
+  std::string line;
+  for (std::size_t i = 0; std::getline(in, line); ++i)
+    if (i % 2 == 0) out << line << '\n';
+  out.close();
+  const CliRun r =
+      run_cli("--task " + task_in_seconds() + " --input " + kExample + "/insertion.csv --input " +
+              slow + " --use-labels --output " + tmp("R.json"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find(slow + ": recorded every 0.04 s, but"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("needs inputs of one rate"), std::string::npos) << r.out;
+}
+
 TEST(EstimateCli, MissingOptionsAreAUsageError) {
   const CliRun r = run_cli("--task " + kExample + "/task.yaml");
   EXPECT_EQ(r.code, 2);

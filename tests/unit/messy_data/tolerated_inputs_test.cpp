@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <set>
 
+#include "build_budget.hpp"
 #include "messy_log.hpp"
 
 namespace contactid::test {
@@ -139,6 +140,7 @@ double largest_shift(const Outcome& clean, const Outcome& messy) {
 TEST(ToleratedInput, OnePercentOfFiveMillimetreOutliers) {
   const fs::path folder = test_folder("messy_data");
   for (int seed : {1, 3}) {
+    if (kSanitizedBuild && seed != 3) continue;  // build_budget.hpp
     SCOPED_TRACE("seed " + std::to_string(seed));
     const SimulatedLog sim = simulated_log(seed);
     const Trajectory clean = read_log(sim.poses);

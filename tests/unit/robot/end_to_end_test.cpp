@@ -14,7 +14,9 @@
 //
 // 16 seeds because with n seeds the spread itself is uncertain by about
 // 1/sqrt(2 (n - 1)): 27% for 8 seeds, as wide as the bar. Two seeds run at
-// once (two cores) to keep the test near 20 s.
+// once (two cores) to keep the test near 20 s. Under the sanitizers
+// (tests/support/build_budget.hpp) 2 seeds, which check memory, not
+// calibration: the spread bars are skipped there.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,13 +24,14 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "build_budget.hpp"
 #include "robot_cli_support.hpp"
 
 namespace contactid::test {
 namespace {
 
 constexpr double kJointNoise = 1e-4;  // rad per joint (0.0057 deg)
-constexpr int kSeeds = 16;
+constexpr int kSeeds = for_this_build(16, 2);
 const std::vector<std::string> kParameters = {"peg_radius",    "peg_length",    "surface_height",
                                               "hole_center_x", "hole_center_y", "hole_radius"};
 const std::vector<std::string> kCentre = {"hole_center_x", "hole_center_y"};
@@ -105,6 +108,8 @@ TEST(RobotEndToEnd, JointLogsWithEncoderNoiseGiveHonestEstimates) {
         "worst |z| %.2f\n",
         name.c_str(), std::sqrt(spread), std::sqrt(mean_var), ratio,
         (mean - runs.front().truth.at(name)) / std::sqrt(mean_var), worst_z);
+    // Two seeds (sanitizer pass) measure no spread; the 3-std check above stays.
+    if (kSanitizedBuild) continue;
     const bool centre = std::find(kCentre.begin(), kCentre.end(), name) != kCentre.end();
     if (!centre) {
       EXPECT_GT(ratio, 0.7) << name << ": the reported std is too large";

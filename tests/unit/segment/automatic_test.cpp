@@ -2,19 +2,17 @@
 // (issue 3's bars), with the task network of examples/peg_in_hole.
 #include <gtest/gtest.h>
 
+#include "build_budget.hpp"
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/segment/agreement.hpp"
 #include "contactid/segment/segmentation.hpp"
+#include "contactid/task/sample_durations.hpp"
 #include "peg_support.hpp"
 
 namespace contactid {
 namespace {
 
-const TaskConfig& example_task() {
-  static const TaskConfig task =
-      load_task_config(std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole/task.yaml");
-  return task;
-}
+using test::example_task;
 
 SegmentationSetup setup_for(const TaskConfig& task) {
   EstimationOptions est = estimation_options(task);
@@ -49,6 +47,9 @@ sim::SimConfig noisy(std::uint64_t seed) {
 
 const std::set<std::string> kContact = {"c1", "c2", "c23"};
 
+// Issue 3's bars are over 30 seeds; the sanitizer pass runs the first few.
+const std::uint64_t kSeeds = test::for_this_build<std::uint64_t>(30, 3);
+
 // Largest |error| / std over the parameters; all six must be estimated.
 double worst_z(const EstimationResult& e, const sim::SimResult& sim) {
   double worst = 0.0;
@@ -61,7 +62,7 @@ double worst_z(const EstimationResult& e, const sim::SimResult& sim) {
 }
 
 TEST(Automatic, DefaultInsertionOverThirtySeedsMeetsTheBars) {
-  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
     const auto sim = sim::simulate(noisy(seed));
     const AutoRun r = run({sim});
     EXPECT_TRUE(r.outcome.converged || r.outcome.cycled) << seed;
@@ -77,7 +78,7 @@ TEST(Automatic, DefaultInsertionOverThirtySeedsMeetsTheBars) {
 // (DESIGN.md section 4: a gap below the noise looks like contact); the
 // switch penalty keeps such stretches from splitting c2.
 TEST(Automatic, TightClearanceOverThirtySeedsMeetsTheBars) {
-  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
     sim::SimConfig c = noisy(seed);
     c.hole_radius = 1.01 * c.peg_radius;
     const auto sim = sim::simulate(c);
@@ -92,7 +93,7 @@ TEST(Automatic, TightClearanceOverThirtySeedsMeetsTheBars) {
 }
 
 TEST(Automatic, ThreeInsertionsInOneLog) {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
+  for (std::uint64_t seed = 1; seed <= test::for_this_build<std::uint64_t>(3, 1); ++seed) {
     sim::SimConfig c = noisy(seed);
     c.insertions = 3;
     const auto sim = sim::simulate(c);
@@ -124,6 +125,30 @@ TEST(Automatic, ThreeTrialsAsThreeInputs) {
   EXPECT_LE(worst_z(r.outcome.estimate, trials[0]), 3.0);
   ASSERT_TRUE(r.outcome.estimate.circle.has_value());
   EXPECT_EQ(r.outcome.estimate.circle->method, "circle_fit");
+}
+
+// A window given in seconds serves any rate (issue 10): 0.6 s and 0.2 s are
+// the 50 Hz defaults' 30 and 10 samples. At 1 kHz the 30-sample window sees
+// 30 ms of noise and the segmentation fails (docs/segmentation.md gives the
+// figures); 250 Hz keeps this test short.
+TEST(Automatic, WindowInSecondsServesAnotherRate) {
+  sim::SimConfig c = noisy(1);
+  c.rate = 250.0;
+  const auto sim = sim::simulate(c);
+  TaskConfig task = example_task();
+  task.segmentation.window_seconds = 0.6;
+  task.segmentation.min_segment_seconds = 0.2;
+  task.segmentation = at_sample_period(task.segmentation, common_sample_period({sim.trajectory}));
+  EXPECT_EQ(task.segmentation.window, 150u);
+  EXPECT_EQ(task.segmentation.min_segment_samples, 50u);
+  const AutoRun r = run({sim}, task);
+  EXPECT_GE(r.agreement.fraction_over(kContact), 0.97);
+  ASSERT_EQ(r.agreement.boundaries.size(), 4u);
+  for (const auto& b : r.agreement.boundaries) {
+    ASSERT_TRUE(b.offset.has_value()) << b.from;
+    EXPECT_LE(std::abs(*b.offset), 25) << b.from << " -> " << b.to << ": more than 0.1 s off";
+  }
+  EXPECT_LE(worst_z(r.outcome.estimate, sim), 3.0);
 }
 
 TEST(Automatic, ExactDataRecoverTheGeometry) {

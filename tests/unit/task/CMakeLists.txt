@@ -5,4 +5,5 @@ contactid_test(NAME test_task
     test_task_network.cpp
     test_task_settings.cpp
     test_task_plugins.cpp
+    test_sample_durations.cpp
   LIBRARIES contactid_core yaml-cpp)

@@ -40,6 +40,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"window: 30", "window: 1",
                  "segmentation.window: a window needs at least 2 samples (got 1)"},
         BadValue{"window: 30", "window: -4", "segmentation.window: a window needs at least 2"},
+        BadValue{"window: 30", "window_seconds: -0.5",
+                 "segmentation.window_seconds: must be positive (got -0.5)"},
+        BadValue{"min_segment_samples: 10", "min_segment_seconds: 0",
+                 "segmentation.min_segment_seconds: must be positive (got 0)"},
         BadValue{"alignment: centered", "alignment: middle",
                  "segmentation.alignment: expected one of centered, trailing, leading, got "
                  "'middle'"},
@@ -120,6 +124,25 @@ TEST(TaskSettings, BoundaryValuesAreAccepted) {
   EXPECT_EQ(c.segmentation.window, 2u);
   EXPECT_EQ(c.segmentation.condition_limit, 1.0);
   EXPECT_EQ(c.segmentation.min_segment_samples, 1u);
+}
+
+TEST(TaskSettings, DurationsInSecondsAreRead) {
+  std::string text = replaced(example_text(), "window: 30", "window_seconds: 0.6");
+  text = replaced(text, "min_segment_samples: 10", "min_segment_seconds: 0.2");
+  const TaskConfig c = parse_task_config(text, "x.yaml");
+  EXPECT_EQ(c.segmentation.window_seconds, 0.6);
+  EXPECT_EQ(c.segmentation.min_segment_seconds, 0.2);
+  EXPECT_EQ(c.line_of("segmentation.window_seconds"), line_with(text, "window_seconds: 0.6"));
+}
+
+TEST(TaskSettings, ADurationInSamplesAndInSecondsIsAnError) {
+  const std::string text =
+      replaced(example_text(), "window: 30", "window: 30\n  window_seconds: 0.6");
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, "window_seconds: 0.6"),
+                 "segmentation.window_seconds: give either 'window' (samples) or "
+                 "'window_seconds', not both");
+  EXPECT_EQ(test::problem_count(f->what), 1u) << f->what;
 }
 
 }  // namespace

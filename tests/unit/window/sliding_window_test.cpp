@@ -15,6 +15,7 @@
 #include <limits>
 #include <random>
 
+#include "build_budget.hpp"
 #include "contactid/window/window_fit.hpp"
 #include "peg_row_stream.hpp"
 #include "peg_support.hpp"
@@ -26,18 +27,8 @@ namespace {
 using window::RowFactor;
 using window::SlidingWindowQR;
 
-// ASan/UBSan builds run ~10x slower: the long stream is shortened there.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr std::size_t kStreamSamples = 100'000;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr std::size_t kStreamSamples = 100'000;
-#else
-constexpr std::size_t kStreamSamples = 1'000'000;
-#endif
-#else
-constexpr std::size_t kStreamSamples = 1'000'000;
-#endif
+// Issue 5's bar is a 10^6-sample stream; the sanitizer pass runs a tenth of it.
+const std::size_t kStreamSamples = test::for_this_build<std::size_t>(1'000'000, 100'000);
 
 constexpr double kTolerance = 1e-9;
 
@@ -213,6 +204,10 @@ struct StreamCase {
   const char* name;
   StateModel (*state)();
 };
+
+// ctest names a value-parameterised test after its printed value: the state,
+// not the struct's bytes (which hold addresses and change from run to run).
+void PrintTo(const StreamCase& c, std::ostream* out) { *out << c.name; }
 
 class LongStream : public ::testing::TestWithParam<StreamCase> {};
 

@@ -32,6 +32,7 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -45,6 +46,42 @@ inline constexpr double kQuaternionNormTolerance = 1e-3;
 /// Parses a pose CSV held in `text`; `source` names it in messages.
 /// \throw InputError on any malformed or invalid content (see above).
 Trajectory parse_pose_csv(std::string_view text, const std::string& source);
+
+/// The CSV reader one line at a time, for a stream that arrives as it is
+/// written (contactid-estimate --stream): the same header rules, per-row
+/// checks and messages as parse_pose_csv, with memory independent of the
+/// stream's length (only the previous sample is kept, for the time check).
+class PoseCsvLineReader {
+ public:
+  /// `source` names the stream in messages ("<stdin>").
+  explicit PoseCsvLineReader(std::string source);
+  ~PoseCsvLineReader();
+  PoseCsvLineReader(const PoseCsvLineReader&) = delete;
+  PoseCsvLineReader& operator=(const PoseCsvLineReader&) = delete;
+
+  /// Reads the next line (its "\n" removed; a "\r" before it and a UTF-8
+  /// byte-order mark on line 1 are dropped). Returns true and sets `sample`
+  /// when it is a data row; false for the header and blank lines.
+  /// \throw InputError(source, line, reason) as parse_pose_csv.
+  bool feed(std::string_view line, PoseSample& sample);
+  /// The label of the last data row (empty without a label column).
+  const std::string& label() const { return label_; }
+  bool has_label() const;
+  /// Lines fed so far (the 1-based number of the last one).
+  std::size_t line_number() const { return number_; }
+  /// At the end of the stream. \throw InputError(source, 0, ...) as
+  /// parse_pose_csv when no sample was read.
+  void finish() const;
+
+ private:
+  struct Header;
+  std::string source_;
+  std::unique_ptr<Header> header_;
+  std::size_t number_ = 0;
+  PoseSample previous_;
+  bool have_previous_ = false;
+  std::string label_;
+};
 
 /// Parses a TUM trajectory (`t tx ty tz qx qy qz qw`) held in `text`.
 /// \throw InputError on any malformed or invalid content (see above).

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,18 @@ std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
 /// scores are independent: scores of neighbouring samples share windows, so
 /// read them as a ranking of the alternatives, not as calibrated odds.
 Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network);
+
+/// The forward recursion of state_posteriors, one sample at a time, shared
+/// with the streaming filter (stream/forward_filter.hpp). The expanded chain
+/// has `chain` sub-states per state (the minimum duration, possibly clamped),
+/// sub-state k of state s at s * chain + k; alpha holds, per sub-state, the
+/// log of the summed weight of the valid prefixes ending there, this
+/// sample's scores included. `scores` is one sample's score per state (NaN
+/// counts as -infinity). forward_first starts a trial; forward_next extends
+/// `previous` by one sample. Spans hold states * chain values.
+void forward_first(std::span<const double> scores, const DecoderNetwork& network, std::size_t chain,
+                   std::span<double> alpha);
+void forward_next(std::span<const double> previous, std::span<const double> scores,
+                  const DecoderNetwork& network, std::size_t chain, std::span<double> alpha);
 
 }  // namespace contactid

@@ -84,15 +84,22 @@ struct IncompatiblePair {
 struct SegmentationSettings {
   SegmentationMethod method = SegmentationMethod::likelihood;
   std::size_t window = 30;  ///< samples per moving window, > 1
+  /// The same in seconds (`window_seconds`), for logs whose rate is not
+  /// known when the task is written: resolved to samples at the inputs'
+  /// rate by at_sample_period (task/sample_durations.hpp). A 30-sample
+  /// window spans 0.6 s at 50 Hz but 30 ms at 1 kHz, where it sees noise,
+  /// not motion.
+  std::optional<double> window_seconds;
   WindowAlignment alignment = WindowAlignment::centered;
   double r2_threshold = 0.99;      ///< paper: accept a model when R^2 >= this; in (0, 1]
   double condition_limit = 1.0e4;  ///< paper: ... and its column-scaled condition number <= this
-  FitMethod estimator = FitMethod::tls;  ///< paper: the window fit
-  std::size_t min_segment_samples = 10;  ///< no run of a state is shorter, >= 1
-  double switch_penalty = 50.0;          ///< log-likelihood cost of a change of state, >= 0
-  double outlier_scale = 3.0;            ///< spread of unexplained residuals in noise stds, > 1
-  double residual_cap = 25.0;            ///< cap on a row's squared normalised residual, > 0
-  std::size_t max_iterations = 10;       ///< segmentation-estimation rounds, >= 1
+  FitMethod estimator = FitMethod::tls;       ///< paper: the window fit
+  std::size_t min_segment_samples = 10;       ///< no run of a state is shorter, >= 1
+  std::optional<double> min_segment_seconds;  ///< the same in seconds, like window_seconds
+  double switch_penalty = 50.0;               ///< log-likelihood cost of a change of state, >= 0
+  double outlier_scale = 3.0;       ///< spread of unexplained residuals in noise stds, > 1
+  double residual_cap = 25.0;       ///< cap on a row's squared normalised residual, > 0
+  std::size_t max_iterations = 10;  ///< segmentation-estimation rounds, >= 1
 };
 
 /// The pose noise, when known (otherwise it is estimated from the data).

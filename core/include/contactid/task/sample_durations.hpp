@@ -1,0 +1,29 @@
+// Durations of the segmentation settings given in seconds, turned into
+// sample counts at the inputs' rate, so that one task file serves logs
+// recorded at 50 Hz and at 1 kHz (docs/segmentation.md, "Window in seconds").
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "contactid/pose.hpp"
+#include "contactid/task/task_config.hpp"
+
+namespace contactid {
+
+/// The median step of t, in seconds: the recording period, unaffected by
+/// gaps and by jitter. nullopt for fewer than 2 samples.
+std::optional<double> median_step(const Trajectory& input);
+
+/// The one sampling period of several inputs (trials of one task). Throws
+/// InputError naming both inputs when two periods differ by more than 5%:
+/// a window in seconds would then be a different number of samples in each,
+/// and the engines take one number; and when no input has 2 samples.
+double common_sample_period(const std::vector<Trajectory>& inputs);
+
+/// `settings` with window and min_segment_samples taken from
+/// window_seconds and min_segment_seconds where those are given, rounded to
+/// the nearest count (at least 2 samples per window, 1 per segment).
+SegmentationSettings at_sample_period(const SegmentationSettings& settings, double period);
+
+}  // namespace contactid

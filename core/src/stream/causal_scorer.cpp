@@ -1,0 +1,167 @@
+#include "contactid/stream/causal_scorer.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "contactid/segment/state_rows.hpp"
+#include "contactid/window/window_fit.hpp"
+
+namespace contactid::stream {
+namespace {
+
+Eigen::MatrixXd columns_of(const Eigen::MatrixXd& A, const std::vector<Eigen::Index>& cols) {
+  Eigen::MatrixXd out(A.rows(), static_cast<Eigen::Index>(cols.size()));
+  for (std::size_t j = 0; j < cols.size(); ++j)
+    out.col(static_cast<Eigen::Index>(j)) = A.col(cols[j]);
+  return out;
+}
+
+}  // namespace
+
+CausalStateScorer::CausalStateScorer(const StateModel& state, const FixedValues& fixed,
+                                     const PoseNoise& noise, const ScoreSettings& settings,
+                                     std::vector<std::size_t> lengths)
+    : state_(state), noise_(noise), settings_(settings), unweighted_(1, 1) {
+  const StateLayout layout = state_layout(state, 1);
+  unknowns_ = layout.names();
+  globals_ = layout.globals.size();
+  locals_ = layout.locals.size();
+  for (const auto& c : state.contacts)
+    expected_rows_ += static_cast<std::size_t>(c.rows_per_sample());
+  std::vector<double> values;
+  for (std::size_t j = 0; j < unknowns_.size(); ++j) {
+    const auto it = j < globals_ ? fixed.values.find(unknowns_[j]) : fixed.values.end();
+    if (it != fixed.values.end()) {
+      fixed_cols_.push_back(static_cast<Eigen::Index>(j));
+      values.push_back(it->second);
+    } else {
+      free_cols_.push_back(static_cast<Eigen::Index>(j));
+    }
+  }
+  fixed_values_ =
+      Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
+  const auto nf = static_cast<Eigen::Index>(fixed_cols_.size());
+  const auto nfree = static_cast<Eigen::Index>(free_cols_.size());
+  // As likelihood_scores: the fixed values' deviations are unknowns of every
+  // window, tied to zero by prior rows L^-1 d = 0 (C_f = L L^T).
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(nf, nf);
+  for (Eigen::Index a = 0; a < nf; ++a)
+    for (Eigen::Index c = 0; c < nf; ++c) {
+      const auto row = fixed.covariance.find(unknowns_[static_cast<std::size_t>(fixed_cols_[a])]);
+      if (row == fixed.covariance.end()) continue;
+      const auto it = row->second.find(unknowns_[static_cast<std::size_t>(fixed_cols_[c])]);
+      if (it != row->second.end()) C(a, c) = it->second;
+    }
+  if (nf > 0) {
+    Eigen::LLT<Eigen::MatrixXd> llt(C);
+    if (llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0) {
+      prior_ = Eigen::MatrixXd::Zero(nf, nfree + nf);
+      prior_.rightCols(nf) = llt.matrixL().solve(Eigen::MatrixXd::Identity(nf, nf));
+    }
+  }
+  const Eigen::Index scored = nfree + prior_.rows();
+  prior_factor_ = window::RowFactor(scored);
+  if (prior_.rows() > 0) prior_factor_.add_rows(prior_, Eigen::VectorXd::Zero(prior_.rows()), {});
+  unweighted_ = window::SlidingWindowQR(nfree, settings.window, false);
+  if (lengths.empty())
+    for (std::size_t divisor : {1, 2, 4})
+      if (const std::size_t L = settings.window / divisor;
+          L >= 3 && std::find(lengths.begin(), lengths.end(), L) == lengths.end())
+        lengths.push_back(L);
+  if (lengths.empty()) lengths.push_back(std::max<std::size_t>(settings.window, 1));
+  for (std::size_t L : lengths) whitened_.emplace_back(scored, L, false);
+}
+
+CausalScore CausalStateScorer::push(const PoseMatrix& pose) {
+  const double log_kappa = std::log(settings_.outlier_scale);
+  const double shrink = 1.0 - 1.0 / (settings_.outlier_scale * settings_.outlier_scale);
+  const double worst_sample =
+      static_cast<double>(expected_rows_) * (log_kappa - 0.5 * shrink * settings_.residual_cap);
+  const SegmentPoses one{std::span<const PoseMatrix>(&pose, 1), 0};
+  const LinearSystem sys = build_state_system(state_, std::span<const SegmentPoses>(&one, 1));
+  const Eigen::Index m = sys.rows();
+  const Eigen::MatrixXd A_free = columns_of(sys.A, free_cols_);
+  const Eigen::MatrixXd A_fixed = columns_of(sys.A, fixed_cols_);
+  const Eigen::VectorXd b = sys.b - A_fixed * fixed_values_;
+
+  // The unknowns the row covariance is evaluated at: the unweighted fit of
+  // the trailing window, this sample included.
+  unweighted_.push(A_free, b, {});
+  Eigen::VectorXd y(static_cast<Eigen::Index>(unknowns_.size()));
+  {
+    const window::WindowFit ref = window::fit_window(unweighted_.current());
+    for (std::size_t j = 0; j < fixed_cols_.size(); ++j)
+      y(fixed_cols_[j]) = fixed_values_(static_cast<Eigen::Index>(j));
+    for (std::size_t j = 0; j < free_cols_.size(); ++j)
+      y(free_cols_[j]) = ref.x.size() ? ref.x(static_cast<Eigen::Index>(j)) : 0.0;
+  }
+
+  CausalScore out;
+  Aw_.resize(0, static_cast<Eigen::Index>(unknowns_.size()));
+  bw_.resize(0);
+  Eigen::MatrixXd A_scored(0, prior_factor_.unknowns());
+  Eigen::VectorXd b_scored(0);
+  if (m > 0) {
+    const Eigen::MatrixXd C = residual_covariance(state_, pose, y, noise_, m);
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    if (C.size() > 0) llt.compute(C);
+    if (C.size() > 0 && llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0) {
+      Aw_ = llt.matrixL().solve(sys.A);
+      bw_ = llt.matrixL().solve(sys.b);
+      out.usable = Aw_.allFinite() && bw_.allFinite();
+    }
+  }
+  if (out.usable) {
+    const Eigen::MatrixXd Aw_fixed = columns_of(Aw_, fixed_cols_);
+    A_scored.resize(m, static_cast<Eigen::Index>(free_cols_.size()) + prior_.rows());
+    A_scored.leftCols(static_cast<Eigen::Index>(free_cols_.size())) = columns_of(Aw_, free_cols_);
+    if (prior_.rows() > 0) A_scored.rightCols(prior_.rows()) = Aw_fixed;
+    b_scored = bw_ - Aw_fixed * fixed_values_;
+  } else {
+    Aw_.resize(0, static_cast<Eigen::Index>(unknowns_.size()));
+    bw_.resize(0);
+  }
+  // An unusable sample still ages the windows.
+  for (auto& w : whitened_) w.push(A_scored, b_scored, {});
+  if (!out.usable) {
+    out.score = worst_sample;
+    return out;
+  }
+
+  // The trailing window that explains its samples best judges the sample.
+  window::WindowFit fit;
+  double best_per_dof = std::numeric_limits<double>::infinity(), used = 0.0, dof = 0.0;
+  for (auto& w : whitened_) {
+    const window::RowFactor* factor = &w.current();
+    if (prior_.rows() > 0) {
+      with_prior_ = *factor;
+      with_prior_.merge(prior_factor_);
+      factor = &with_prior_;
+    }
+    window::WindowFit f = window::fit_window(*factor);
+    const double u = static_cast<double>(factor->rows());
+    const double d = u - static_cast<double>(f.rank);
+    if (!(d > 0.0) || !(f.chi2 / d < best_per_dof)) continue;
+    best_per_dof = f.chi2 / d;
+    fit = std::move(f);
+    used = u;
+    dof = d;
+  }
+  if (!std::isfinite(best_per_dof)) {  // no window has a degree of freedom yet
+    out.score = worst_sample;
+    return out;
+  }
+  const double inflation = used / dof;
+  const Eigen::VectorXd e = fit.x.size() ? Eigen::VectorXd(b_scored - A_scored * fit.x) : b_scored;
+  out.within_cap = true;
+  for (Eigen::Index r = 0; r < m; ++r) {
+    const double e2 = e(r) * e(r) * inflation;
+    out.within_cap = out.within_cap && e2 < settings_.residual_cap;
+    out.score += log_kappa - 0.5 * shrink * std::min(e2, settings_.residual_cap);
+  }
+  return out;
+}
+
+}  // namespace contactid::stream

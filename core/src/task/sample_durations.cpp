@@ -1,0 +1,65 @@
+#include "contactid/task/sample_durations.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "contactid/errors.hpp"
+
+namespace contactid {
+namespace {
+
+constexpr double kRateTolerance = 0.05;
+
+std::size_t samples_in(double seconds, double period, std::size_t at_least) {
+  const double count = std::round(seconds / period);
+  return std::max(at_least, static_cast<std::size_t>(count));
+}
+
+}  // namespace
+
+std::optional<double> median_step(const Trajectory& input) {
+  const auto& samples = input.samples;
+  if (samples.size() < 2) return std::nullopt;
+  std::vector<double> steps;
+  steps.reserve(samples.size() - 1);
+  for (std::size_t i = 1; i < samples.size(); ++i) steps.push_back(samples[i].t - samples[i - 1].t);
+  auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  return *mid;
+}
+
+double common_sample_period(const std::vector<Trajectory>& inputs) {
+  std::optional<double> period;
+  const Trajectory* first = nullptr;
+  for (const auto& input : inputs) {
+    const auto step = median_step(input);
+    if (!step) continue;
+    if (!period) {
+      period = step;
+      first = &input;
+      continue;
+    }
+    if (std::abs(*step - *period) > kRateTolerance * *period) {
+      std::ostringstream reason;
+      reason << "recorded every " << *step << " s, but " << first->source << " every " << *period
+             << " s: a duration in seconds (segmentation.window_seconds, min_segment_seconds) "
+                "needs inputs of one rate; give the window in samples instead";
+      throw InputError(input.source, 0, reason.str());
+    }
+  }
+  if (!period || !(*period > 0.0))
+    throw InputError(inputs.empty() ? "" : inputs.front().source, 0,
+                     "too few samples to tell the sampling rate");
+  return *period;
+}
+
+SegmentationSettings at_sample_period(const SegmentationSettings& settings, double period) {
+  SegmentationSettings out = settings;
+  if (settings.window_seconds) out.window = samples_in(*settings.window_seconds, period, 2);
+  if (settings.min_segment_seconds)
+    out.min_segment_samples = samples_in(*settings.min_segment_seconds, period, 1);
+  return out;
+}
+
+}  // namespace contactid
