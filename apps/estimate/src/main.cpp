@@ -138,6 +138,9 @@ int run(const Options& opt) {
   if (opt.use_labels) {
     result = estimate_segments(states, poses, segments_from_labels(inputs), options);
   } else {
+    for (const auto& input : inputs)
+      if (const auto warning = short_window_warning(task.segmentation, input))
+        std::cerr << "warning: " << *warning << '\n';
     const SegmentationSetup setup = segmentation_setup(task, states, options);
     contacts = app::contact_states(setup);
     outcome = segment_and_estimate(setup, poses);

@@ -62,4 +62,19 @@ SegmentationSettings at_sample_period(const SegmentationSettings& settings, doub
   return out;
 }
 
+std::optional<std::string> short_window_warning(const SegmentationSettings& settings,
+                                                const Trajectory& input) {
+  const auto step = median_step(input);
+  if (!step) return std::nullopt;
+  const double span = static_cast<double>(settings.window) * *step;
+  if (span >= kShortestUsefulWindow) return std::nullopt;
+  std::ostringstream text;
+  text << input.source << ": the segmentation window of " << settings.window << " samples spans "
+       << span << " s at this rate (one sample every " << *step << " s); windows shorter than "
+       << kShortestUsefulWindow
+       << " s see noise, not motion, and the segmentation fails. Give the window in seconds "
+          "(segmentation.window_seconds, e.g. 0.6, the paper's 30 samples at 50 Hz)";
+  return text.str();
+}
+
 }  // namespace contactid

@@ -113,6 +113,24 @@ TEST(EstimateCli, WindowInSecondsIsResolvedAtTheInputRate) {
       << r.out;
 }
 
+// The example's samples with t divided by 10 (500 Hz): the 30-sample window
+// spans 0.06 s, and the run says so.
+TEST(EstimateCli, AWindowOfAFewMillisecondsIsWarnedAbout) {
+  auto log = contactid::io::read_pose_file(kExample + "/insertion.csv");
+  for (auto& s : log.samples) s.t /= 10.0;
+  const std::string fast = tmp("fast.csv");
+  {
+    std::ofstream out(fast);
+    contactid::io::write_pose_csv(out, log);
+  }
+  const CliRun r =
+      run_cli("--task " + kExample + "/task.yaml --input " + fast + " --output " + tmp("R.json"));
+  EXPECT_NE(r.out.find("warning: " + fast +
+                       ": the segmentation window of 30 samples spans 0.06 s at this rate"),
+            std::string::npos)
+      << r.out;
+}
+
 TEST(EstimateCli, WindowInSecondsRefusesInputsOfTwoRates) {
   // The example at half its rate: every other sample.
   std::ifstream in(kExample + "/insertion.csv");
@@ -173,6 +191,7 @@ TEST(EstimateCli, AutomaticSegmentationOfTheExampleAgreesWithItsLabels) {
               result.string() + " --segmentation " + seg.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("automatic segmentation:"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("see noise, not motion"), std::string::npos) << r.out;  // 0.6 s windows
   std::ifstream in(result);
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["run"]["segmentation"], "automatic");

@@ -68,5 +68,19 @@ TEST(SampleDurations, InputsOfDifferentRatesAreRefusedByName) {
   EXPECT_THROW(common_sample_period({sampled("c.csv", 0.02, 1)}), InputError);
 }
 
+TEST(SampleDurations, AWindowOfAFewMillisecondsIsWarnedAbout) {
+  SegmentationSettings s;  // 30 samples
+  const auto at1k = short_window_warning(s, sampled("fast.csv", 0.001, 100));
+  ASSERT_TRUE(at1k.has_value());
+  EXPECT_NE(at1k->find("fast.csv: the segmentation window of 30 samples spans 0.03 s"),
+            std::string::npos)
+      << *at1k;
+  EXPECT_NE(at1k->find("window_seconds"), std::string::npos) << *at1k;
+  EXPECT_FALSE(short_window_warning(s, sampled("paper.csv", 0.02, 100)).has_value());
+  s.window_seconds = 0.6;
+  EXPECT_FALSE(short_window_warning(at_sample_period(s, 0.001), sampled("fast.csv", 0.001, 100))
+                   .has_value());
+}
+
 }  // namespace
 }  // namespace contactid

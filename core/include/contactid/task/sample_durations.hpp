@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "contactid/pose.hpp"
@@ -25,5 +26,15 @@ double common_sample_period(const std::vector<Trajectory>& inputs);
 /// window_seconds and min_segment_seconds where those are given, rounded to
 /// the nearest count (at least 2 samples per window, 1 per segment).
 SegmentationSettings at_sample_period(const SegmentationSettings& settings, double period);
+
+/// Windows spanning less than this see noise rather than motion: the paper's
+/// 30 samples span 0.6 s at 50 Hz; the same 30 samples at 500 Hz (0.06 s)
+/// segmented the default simulated insertion into garbage (docs/segmentation.md).
+inline constexpr double kShortestUsefulWindow = 0.2;  // seconds
+
+/// A warning naming `input` when the segmentation window spans less than
+/// kShortestUsefulWindow at its rate, else nullopt.
+std::optional<std::string> short_window_warning(const SegmentationSettings& settings,
+                                                const Trajectory& input);
 
 }  // namespace contactid
