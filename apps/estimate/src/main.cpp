@@ -124,9 +124,7 @@ int run(const Options& opt) {
   if (task.segmentation.window_seconds || task.segmentation.min_segment_seconds) {
     const double period = common_sample_period(inputs);
     task.segmentation = at_sample_period(task.segmentation, period);
-    std::cout << "sampled every " << period << " s: window " << task.segmentation.window
-              << " samples, segments of at least " << task.segmentation.min_segment_samples
-              << " samples\n";
+    std::cout << describe_durations(task.segmentation, period) << '\n';
   }
   const EstimationOptions options = estimation_options(task);
 
@@ -248,7 +246,8 @@ int main(int argc, char** argv) {
       "config", po::value(&config_file), "file of option=value lines (same names as above)")(
       "stream", po::bool_switch(&opt.stream),
       "read pose CSV lines from standard input (or the one --input) as they arrive and write\n"
-      "one JSON line per sample: state, causal posterior, estimates (docs/streaming.md)")(
+      "one JSON line per sample: state, causal posterior and, with --prior, estimates\n"
+      "(docs/streaming.md)")(
       "prior", po::value(&opt.prior),
       "with --stream: RESULT.json of an offline run; its estimates are held while scoring\n"
       "and updated by the stream")("every", po::value(&opt.every),
@@ -278,10 +277,11 @@ int main(int argc, char** argv) {
       std::string problem;
       if (opt.task.empty()) problem = "--stream needs --task TASK.yaml";
       if (opt.inputs.size() > 1) problem = "--stream reads one stream (at most one --input)";
-      if (!opt.robot.empty() || opt.use_labels || !opt.output.empty() || !opt.report.empty())
+      if (!opt.robot.empty() || opt.use_labels || !opt.output.empty() || !opt.report.empty() ||
+          !opt.segmentation.empty())
         problem =
-            "--stream writes JSON lines to stdout; --robot, --use-labels, --output and "
-            "--report apply to file input only";
+            "--stream writes JSON lines to stdout; --robot, --use-labels, --output, "
+            "--segmentation and --report apply to file input only";
       if (opt.every == 0) problem = "--every must be at least 1";
       if (!problem.empty()) {
         std::cerr << "contactid-estimate: " << problem << " (see --help)\n";

@@ -169,9 +169,8 @@ int run_stream(const StreamRequest& request, std::ostream& out, std::ostream& er
     if (early && early->size() >= 2) {
       const double period = common_sample_period({*early});
       resolved.segmentation = at_sample_period(task.segmentation, period);
-      err << "sampled every " << period << " s (first " << early->size() << " samples): window "
-          << resolved.segmentation.window << " samples, segments of at least "
-          << resolved.segmentation.min_segment_samples << " samples\n";
+      err << describe_durations(resolved.segmentation, period) << " (from the first "
+          << early->size() << " samples)\n";
     }
     stream::StreamSetup setup = stream::stream_setup(resolved, std::move(states));
     if (!request.prior.empty()) apply_prior(request.prior, setup);

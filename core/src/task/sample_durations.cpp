@@ -62,6 +62,13 @@ SegmentationSettings at_sample_period(const SegmentationSettings& settings, doub
   return out;
 }
 
+std::string describe_durations(const SegmentationSettings& resolved, double period) {
+  std::ostringstream text;
+  text << "sampled every " << period << " s: window " << resolved.window
+       << " samples, segments of at least " << resolved.min_segment_samples << " samples";
+  return text.str();
+}
+
 std::optional<std::string> short_window_warning(const SegmentationSettings& settings,
                                                 const Trajectory& input) {
   const auto step = median_step(input);

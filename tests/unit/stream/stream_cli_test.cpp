@@ -239,6 +239,10 @@ TEST(StreamCli, UsageErrors) {
   EXPECT_EQ(shell(kExe + " --task " + kTask + " --input x.csv --output r.json --every 3").code, 2);
   EXPECT_EQ(shell(kExe + " --stream --task " + kTask + " --every 0").code, 2);
   EXPECT_EQ(shell(kExe + " --stream --task " + kTask + " --output r.json").code, 2);
+  const CliRun seg = shell(kExe + " --stream --task " + kTask + " --segmentation s.csv");
+  EXPECT_EQ(seg.code, 2);
+  EXPECT_NE(seg.err.find("--segmentation and --report apply to file input only"), std::string::npos)
+      << seg.err;
 }
 
 TEST(StreamCli, SigintEndsWithTheFinalLineAndExitZero) {

@@ -27,6 +27,10 @@ double common_sample_period(const std::vector<Trajectory>& inputs);
 /// the nearest count (at least 2 samples per window, 1 per segment).
 SegmentationSettings at_sample_period(const SegmentationSettings& settings, double period);
 
+/// "sampled every P s: window W samples, segments of at least M samples":
+/// what at_sample_period made of the durations, for the console.
+std::string describe_durations(const SegmentationSettings& resolved, double period);
+
 /// Windows spanning less than this see noise rather than motion: the paper's
 /// 30 samples span 0.6 s at 50 Hz; the same 30 samples at 500 Hz (0.06 s)
 /// segmented the default simulated insertion into garbage (docs/segmentation.md).
