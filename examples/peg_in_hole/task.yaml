@@ -56,3 +56,7 @@ estimation:                     # estimates over whole segments, once they are k
     center_x: hole_center_x
     center_y: hole_center_y
     radius: hole_radius
+  refinement:                   # joint refinement of the two-pass estimate over all segments at once
+    enabled: true               # false: the two-pass estimate only (docs/estimation.md, "Joint refinement")
+    huber_scale: 3.0            # noise stds per sample where the Huber loss turns linear; 0: plain least squares
+    max_iterations: 100         # Ceres iterations

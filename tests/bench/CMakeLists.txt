@@ -11,7 +11,8 @@ add_executable(contactid_bench
   bench_csv.cpp
   bench_pipeline.cpp
   bench_stream.cpp
-  bench_scaling.cpp)
+  bench_scaling.cpp
+  bench_refine.cpp)
 target_link_libraries(contactid_bench PRIVATE
   contactid_core contactid_registry contactid_pegsim benchmark::benchmark_main)
 target_include_directories(contactid_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
@@ -26,5 +27,5 @@ if(plugin_targets)
 endif()
 add_test(NAME Bench.EveryBenchmarkRunsToTheEnd
   COMMAND contactid_bench
-    "--benchmark_filter=BM_Engine|BM_Network|BM_Likelihood|BM_ParsePoseCsv|BM_Pipeline/2/|BM_PipelineScaling/1/2/|BM_EstimateScaling/1/2$|BM_StreamLatency"
+    "--benchmark_filter=BM_Engine|BM_Network|BM_Likelihood|BM_ParsePoseCsv|BM_Pipeline/2/|BM_PipelineScaling/1/2/|BM_EstimateScaling/1/2$|BM_StreamLatency|BM_TwoPass/3|BM_Refine/3"
     --benchmark_min_time=0.01)

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <numbers>
+#include <stdexcept>
 
 #include "contactid/app/exit_codes.hpp"
 #include "contactid/app/outlier_report.hpp"
@@ -16,7 +17,9 @@
 #include "contactid/errors.hpp"
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/io/pose_io.hpp"
+#include "contactid/refine/refinement.hpp"
 #include "contactid/robot/joint_input.hpp"
+#include "contactid/segment/pose_noise.hpp"
 #include "contactid/task/sample_durations.hpp"
 
 namespace po = boost::program_options;
@@ -76,6 +79,47 @@ std::vector<std::string> write_report_poses(const Options& opt,
     files.push_back(path.string());
   }
   return files;
+}
+
+/// Pose noise below this (m and rad) is the rounding of the poses'
+/// coordinates (2.2e-16 of values of order 1), not noise: an exact log that
+/// holds still most of the time estimates 1e-17, and weighting by that
+/// measures round-off.
+constexpr double kRoundingNoise = 1e-12;
+
+/// The joint refinement of the two-pass `result`, weighted by the noise the
+/// segmentation used (automatic mode) or, with --use-labels, by the task's
+/// noise: block or else the noise estimated from the poses. Exact data has
+/// no noise to weight with: then, and when refine() refuses the problem, the
+/// report says why it was skipped.
+app::RefinementReport refine_result(const TaskConfig& task, const std::vector<StateModel>& states,
+                                    const std::vector<std::vector<PoseMatrix>>& poses,
+                                    const EstimationResult& result,
+                                    const std::optional<SegmentationOutcome>& outcome) {
+  app::RefinementReport report;
+  if (outcome) {
+    report.noise = outcome->noise;
+    report.noise_source = outcome->noise_estimated ? "estimated" : "task";
+  } else if (task.noise) {
+    report.noise = {task.noise->position_std, task.noise->orientation_std, 0};
+    report.noise_source = "task";
+  } else {
+    report.noise = estimate_pose_noise(poses);
+    report.noise_source = "estimated";
+  }
+  if (!(report.noise.position_std > kRoundingNoise) &&
+      !(report.noise.orientation_std > kRoundingNoise)) {
+    report.skipped =
+        "the pose noise is zero (exact data?): nothing to weight the residuals with; give a "
+        "noise: block to refine";
+    return report;
+  }
+  try {
+    report.result = refine(states, poses, result, report.noise, refinement_options(task));
+  } catch (const std::invalid_argument& e) {
+    report.skipped = e.what();
+  }
+  return report;
 }
 
 int run(const Options& opt) {
@@ -156,6 +200,13 @@ int run(const Options& opt) {
   extra["outliers"] = app::outliers_json(screen, inputs);
   extra["time_gaps"] = app::time_gaps_json(inputs, std::cerr);
   if (joints) extra["robot"] = robot_json(opt, *joints, noise_from_joints);
+  std::optional<app::RefinementReport> refinement;
+  if (task.estimation.refinement.enabled) {
+    refinement = refine_result(task, states, poses, result, outcome);
+    extra["refinement"] = app::refinement_json(*refinement, result);
+    if (!refinement->skipped.empty())
+      std::cerr << "note: joint refinement skipped: " << refinement->skipped << '\n';
+  }
   const app::RunInfo info{opt.task, opt.inputs, opt.use_labels ? "labels" : "automatic"};
   {
     std::ofstream out(opt.output);
@@ -175,6 +226,10 @@ int run(const Options& opt) {
   std::optional<std::map<std::string, double>> truth;
   if (!opt.truth.empty()) truth = app::read_truth(opt.truth);
   app::print_summary(std::cout, result, order, truth);
+  if (refinement)
+    app::print_refinement_summary(std::cout, *refinement, result, order, truth);
+  else
+    std::cout << "joint refinement: off (estimation.refinement.enabled: false)\n";
   if (outcome) app::print_segmentation_summary(std::cout, *outcome, agreement, contacts);
   std::cout << "wrote " << opt.output
             << (opt.segmentation.empty() ? "" : " and " + opt.segmentation) << '\n';

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -207,6 +208,101 @@ void print_summary(std::ostream& out, const EstimationResult& r,
     }
   }
   for (const auto& n : r.notes) out << "note: " << n << '\n';
+}
+
+json refinement_json(const RefinementReport& report, const EstimationResult& two_pass) {
+  json j;
+  j["skipped"] = !report.result.has_value();
+  j["noise"] = {{"position_std", report.noise.position_std},
+                {"orientation_std", report.noise.orientation_std},
+                {"source", report.noise_source}};
+  if (!report.result) {
+    j["identifiable"] = false;
+    j["converged"] = false;
+    j["reason"] = report.skipped;
+    return j;
+  }
+  const RefinementResult& r = *report.result;
+  j["identifiable"] = r.identifiable;
+  j["converged"] = r.converged;
+  j["reason"] = r.reason;
+  j["condition_number"] = json_number(r.condition_number);
+  j["iterations"] = r.iterations;
+  j["samples"] = r.samples;
+  j["residuals"] = r.residuals;
+  j["unknowns"] = r.unknowns;
+  j["chi2"] = json_number(r.chi2);
+  j["dof"] = json_number(r.dof);
+  j["std_scale"] = json_number(r.std_scale);
+  j["states"] = r.states;
+  j["notes"] = r.notes;
+  json params = json::object();
+  for (const auto& [name, p] : r.parameters) {
+    const auto before = two_pass.parameters.find(name);
+    params[name] = {{"value", json_number(p.value)},
+                    {"std", json_number(p.std)},
+                    {"crlb_std", json_number(p.crlb_std)},
+                    {"start", json_number(p.start)},
+                    {"two_pass_std_over_crlb", before == two_pass.parameters.end()
+                                                   ? json(nullptr)
+                                                   : json_number(before->second.std / p.crlb_std)}};
+  }
+  j["parameters"] = params;
+  return j;
+}
+
+void print_refinement_summary(std::ostream& out, const RefinementReport& report,
+                              const EstimationResult& two_pass,
+                              const std::vector<std::string>& order,
+                              const std::optional<std::map<std::string, double>>& truth) {
+  if (!report.result) {
+    out << "joint refinement: skipped: " << report.skipped << '\n';
+    return;
+  }
+  const RefinementResult& r = *report.result;
+  for (const auto& n : r.notes) out << "refinement note: " << n << '\n';
+  if (!r.identifiable) {
+    out << "joint refinement: no refined estimates: " << r.reason << '\n';
+    return;
+  }
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "joint refinement (%zu samples, %zu unknowns, %d iterations%s; chi2/dof %.3g, "
+                "std scale %.3g, condition number %.3g):\n",
+                r.samples, r.unknowns, r.iterations, r.converged ? "" : ", NOT converged",
+                r.dof > 0 ? r.chi2 / r.dof : 0.0, r.std_scale, r.condition_number);
+  out << line;
+  std::snprintf(line, sizeof line, "  %-16s %12s %10s %9s  %12s %10s %9s%s\n", "name", "two-pass",
+                "std", "std/CRLB", "refined", "std", "std/CRLB",
+                truth ? "        truth  error/std" : "");
+  out << line;
+  for (const auto& name : order) {
+    std::snprintf(line, sizeof line, "  %-16s", name.c_str());
+    out << line;
+    const auto refined = r.parameters.find(name);
+    const double crlb = refined == r.parameters.end() ? std::numeric_limits<double>::quiet_NaN()
+                                                      : refined->second.crlb_std;
+    if (const auto before = two_pass.parameters.find(name); before != two_pass.parameters.end())
+      std::snprintf(line, sizeof line, " %12.7f %10.7f %9.2f", before->second.value,
+                    before->second.std, before->second.std / crlb);
+    else
+      std::snprintf(line, sizeof line, " %32s", "not identified");
+    out << line;
+    if (refined == r.parameters.end()) {
+      std::snprintf(line, sizeof line, "  %33s\n", "not identified");
+      out << line;
+      continue;
+    }
+    const RefinedParameter& p = refined->second;
+    std::snprintf(line, sizeof line, "  %12.7f %10.7f %9.2f", p.value, p.std, p.std / crlb);
+    out << line;
+    if (truth && truth->count(name)) {
+      const double t = truth->at(name);
+      std::snprintf(line, sizeof line, " %12.7f %+10.2f", t, (p.value - t) / p.std);
+      out << line;
+    }
+    out << '\n';
+  }
 }
 
 std::map<std::string, double> read_truth(const std::string& path) {

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <iostream>
 #include <optional>
+#include <string>
 
 #include "contactid/app/stream_json.hpp"
 #include "contactid/app/task_binding.hpp"
@@ -133,6 +134,41 @@ class LineSource {
 // seconds (their median step, as common_sample_period takes it).
 constexpr std::size_t kRateSamples = 11;
 
+// The segmentation window against the input's rate: the warning file mode
+// gives (sample_durations.hpp), once, as soon as the first samples have
+// given the rate (at 500 Hz the paper's 30 samples span 0.06 s and score
+// noise, not motion).
+class WindowSpanCheck {
+ public:
+  WindowSpanCheck(std::string source, std::ostream& err) : err_(err) {
+    first_.source = std::move(source);
+  }
+
+  /// Checks `settings` against samples already collected; no-op after the
+  /// first check or when fewer than 2 samples give no rate.
+  void check(const SegmentationSettings& settings, const Trajectory& first) {
+    if (done_ || first.size() < 2) return;
+    done_ = true;
+    if (const auto warning = short_window_warning(settings, first))
+      err_ << "warning: " << *warning << '\n';
+  }
+
+  /// Collects samples until kRateSamples of them give the rate, then checks.
+  void watch(const SegmentationSettings& settings, const PoseSample& sample) {
+    if (done_) return;
+    first_.samples.push_back(sample);
+    if (first_.size() >= kRateSamples) check(settings, first_);
+  }
+
+  /// An input shorter than kRateSamples: checked with what came.
+  void finish(const SegmentationSettings& settings) { check(settings, first_); }
+
+ private:
+  std::ostream& err_;
+  Trajectory first_;
+  bool done_ = false;
+};
+
 }  // namespace
 
 int run_stream(const StreamRequest& request, std::ostream& out, std::ostream& err) {
@@ -163,6 +199,7 @@ int run_stream(const StreamRequest& request, std::ostream& out, std::ostream& er
   // the first kRateSamples samples have given it (their lines follow then).
   const bool in_seconds = task.segmentation.window_seconds.has_value() ||
                           task.segmentation.min_segment_seconds.has_value();
+  WindowSpanCheck window_check(source, err);
   std::optional<stream::StreamEngine> engine;
   auto make_engine = [&](const Trajectory* early) {
     TaskConfig resolved = task;
@@ -171,6 +208,7 @@ int run_stream(const StreamRequest& request, std::ostream& out, std::ostream& er
       resolved.segmentation = at_sample_period(task.segmentation, period);
       err << describe_durations(resolved.segmentation, period) << " (from the first "
           << early->size() << " samples)\n";
+      window_check.check(resolved.segmentation, *early);
     }
     stream::StreamSetup setup = stream::stream_setup(resolved, std::move(states));
     if (!request.prior.empty()) apply_prior(request.prior, setup);
@@ -212,11 +250,15 @@ int run_stream(const StreamRequest& request, std::ostream& out, std::ostream& er
       if (early.size() >= kRateSamples) start_with_early();
       continue;
     }
+    // Durations in samples: the engine runs from the first sample; the
+    // window is checked once the rate is known.
+    if (!in_seconds) window_check.watch(task.segmentation, sample);
     take(sample, reader.has_label() ? &reader.label() : nullptr);
   }
   const bool interrupted = signals.stopped();
   if (!interrupted) reader.finish();  // no samples at all: the file reader's error
   if (!engine) start_with_early();
+  if (!in_seconds) window_check.finish(task.segmentation);
   if (!engine->finish())
     err << "warning: " << source << ": the pose noise could not be estimated from the "
         << engine->samples() << " samples read; no state was scored\n";

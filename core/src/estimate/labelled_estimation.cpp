@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <set>
+#include <string>
 #include <tuple>
 
 #include "contactid/errors.hpp"
@@ -136,9 +137,11 @@ void estimate_windows(const Context& ctx, const StateModel& state, const Segment
   }
 }
 
-// Pass 1: the state's unknowns from its own segments alone.
+// Pass 1: the state's unknowns from its own segments alone. `rejection` is
+// set to the violated bound when the state gives no parameter.
 StateEstimate first_pass(const Context& ctx, const StateModel& state, EstimationResult& result,
-                         const EstimationOptions& options, std::vector<SegmentPoses>& parts) {
+                         const EstimationOptions& options, std::vector<SegmentPoses>& parts,
+                         std::string& rejection) {
   StateEstimate est;
   est.state = state.name;
   for (std::size_t i = 0; i < result.segments.size(); ++i) {
@@ -157,6 +160,7 @@ StateEstimate first_pass(const Context& ctx, const StateModel& state, Estimation
       if (auto why =
               implausible(options, globals[g], est.solution.x(static_cast<Eigen::Index>(g)))) {
         result.notes.push_back("state " + state.name + " gives no parameter: " + *why);
+        rejection = *why;
         return est;
       }
     for (std::size_t g = 0; g < globals.size(); ++g)
@@ -315,13 +319,15 @@ ConditionalModel conditional_model(const StateModel& state, const std::vector<Se
 }
 
 // Offers every global parameter a state re-estimated in pass 2 (free there,
-// with its propagated std) where that std beats the current one. True when
-// a value changed.
+// with its propagated std) where that std beats the current one; a state
+// rejected in pass 1 (`rejections`) is not the contact it claims, and its
+// second pass gives nothing either. True when a value changed.
 bool adopt_second_pass(const std::vector<StateModel>& states, const std::vector<std::size_t>& index,
-                       EstimationResult& result, const EstimationOptions& options) {
+                       const std::vector<std::string>& rejections, EstimationResult& result,
+                       const EstimationOptions& options) {
   bool changed = false;
   for (std::size_t k = 0; k < states.size(); ++k) {
-    if (index[k] == SIZE_MAX) continue;
+    if (index[k] == SIZE_MAX || !rejections[k].empty()) continue;
     const StateEstimate& est = result.states[index[k]];
     if (est.fixed.empty() || !est.solution.identifiable) continue;
     for (const auto& name : states[k].global_parameters()) {
@@ -341,10 +347,15 @@ bool adopt_second_pass(const std::vector<StateModel>& states, const std::vector<
 }
 
 // Derived quantities, environment points and the diametric circle of a
-// state's final estimate.
+// state's final estimate. A state rejected in pass 1 (`rejection`, the
+// violated bound) keeps its derived values for its own report but offers
+// none, and gives no point: its pass-2 rim points are as wrong as its first
+// pass (a wrong segmentation fed a circle of 0.82 +- 0.026 mm radius against
+// a 5.5 mm hole), yet their covariance is as small as a right state's.
 void finish_state(const StateModel& state, StateEstimate& est,
-                  const std::vector<SegmentPoses>& parts, EstimationResult& result,
-                  const EstimationOptions& options, std::vector<CircleEstimate>& diametric) {
+                  const std::vector<SegmentPoses>& parts, const std::string& rejection,
+                  EstimationResult& result, const EstimationOptions& options,
+                  std::vector<CircleEstimate>& diametric) {
   const std::size_t segment_count = parts.size();
   const Solution& sol = est.solution;
   if (!sol.identifiable) {
@@ -363,7 +374,12 @@ void finish_state(const StateModel& state, StateEstimate& est,
         est.derived.push_back({row.name, state.contacts[c].name, s, row.value, std::sqrt(var)});
         by_name[row.name].push_back(std::move(row));
       }
+  if (!by_name.empty() && !rejection.empty())
+    result.notes.push_back("state " + state.name +
+                           ": derived values not used: its first pass is implausible (" +
+                           rejection + ")");
   for (const auto& [name, rows] : by_name) {
+    if (!rejection.empty()) break;
     const ParameterEstimate p = combine(rows, sol.covariance, state.name);
     if (auto why = implausible(options, name, p.value))
       result.notes.push_back("state " + state.name + ": derived " + *why + ", not used");
@@ -386,6 +402,15 @@ void finish_state(const StateModel& state, StateEstimate& est,
       point_contacts.push_back(c);
     }
     local += contact.constant_coordinates.size();
+  }
+  if (point_cols.empty()) return;
+  if (!rejection.empty()) {
+    result.notes.push_back("state " + state.name + ": its " +
+                           std::to_string(point_cols.size() * segment_count) + " " +
+                           options.point_label +
+                           " points are left out of the circle: its first pass is implausible (" +
+                           rejection + "), so its segments are evidently not that contact");
+    return;
   }
   const ConditionalModel cond = conditional_model(state, parts, sol, options);
   for (std::size_t s = 0; s < segment_count; ++s) {
@@ -469,12 +494,19 @@ Eigen::Matrix3d propagated_circle_covariance(const EstimationResult& result,
   std::vector<Eigen::Matrix<double, 3, 2>> T(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) T[i] = -JtJ_inv * J.row(i).transpose() * u[i].transpose();
 
+  // A global without an estimate has no std: the points' shared error
+  // through it is unknown, and leaving it out would understate the circle's
+  // covariance, so there is no covariance (and no fit) to report.
   std::vector<std::string> globals;
   for (const auto& p : result.points)
-    for (const auto& [g, k] : p.sensitivity)
-      if (std::find(globals.begin(), globals.end(), g) == globals.end() &&
-          result.parameters.count(g))
-        globals.push_back(g);
+    for (const auto& [g, k] : p.sensitivity) {
+      if (std::find(globals.begin(), globals.end(), g) != globals.end()) continue;
+      if (!result.parameters.count(g))
+        throw NotIdentifiable("the points of state " + p.state + " depend on " + g +
+                              ", which has no estimate (its std is unknown, and so would be "
+                              "the circle's covariance)");
+      globals.push_back(g);
+    }
   const auto G = static_cast<Eigen::Index>(globals.size());
   const Eigen::MatrixXd Cg = fixed_covariance(globals, result);
   Eigen::Matrix3d independent = Eigen::Matrix3d::Zero();
@@ -539,7 +571,11 @@ void fit_environment_circle(EstimationResult& result, const EstimationOptions& o
                              "centre); rim points from several headings give a proper fit");
   }
   if (!best) {
-    result.notes.push_back("no circle: fewer than 3 " + options.point_label + " points");
+    result.notes.push_back(pts.size() < 3
+                               ? "no circle: fewer than 3 " + options.point_label + " points"
+                               : "no circle: the fit was refused (above) and no segment holds two "
+                                 "diametrically opposite " +
+                                     options.point_label + " points");
     return;
   }
   result.circle = best;
@@ -583,9 +619,10 @@ EstimationResult estimate_segments(const std::vector<StateModel>& states,
   std::vector<CircleEstimate> diametric;
   std::vector<std::vector<SegmentPoses>> parts(states.size());
   std::vector<std::size_t> index(states.size(), SIZE_MAX);
+  std::vector<std::string> rejections(states.size());  // the violated bound, per state
   for (std::size_t k = 0; k < states.size(); ++k) {
     if (states[k].contacts.empty()) continue;
-    StateEstimate est = first_pass(ctx, states[k], result, options, parts[k]);
+    StateEstimate est = first_pass(ctx, states[k], result, options, parts[k], rejections[k]);
     if (parts[k].empty()) continue;
     index[k] = result.states.size();
     result.states.push_back(std::move(est));
@@ -598,11 +635,12 @@ EstimationResult estimate_segments(const std::vector<StateModel>& states,
     for (std::size_t k = 0; k < states.size(); ++k)
       if (index[k] != SIZE_MAX)
         second_pass(states[k], result.states[index[k]], parts[k], result, options);
-    if (!adopt_second_pass(states, index, result, options)) break;
+    if (!adopt_second_pass(states, index, rejections, result, options)) break;
   }
   for (std::size_t k = 0; k < states.size(); ++k)
     if (index[k] != SIZE_MAX)
-      finish_state(states[k], result.states[index[k]], parts[k], result, options, diametric);
+      finish_state(states[k], result.states[index[k]], parts[k], rejections[k], result, options,
+                   diametric);
   fit_environment_circle(result, options, diametric);
   return result;
 }

@@ -8,6 +8,21 @@ Estimator to_estimator(FitMethod m) {
   return m == FitMethod::ls ? Estimator::ls : m == FitMethod::tls ? Estimator::tls : Estimator::iv;
 }
 
+namespace {
+
+using Bounds = std::map<std::string, std::pair<double, double>>;
+
+/// Plausibility bounds of the parameters that have any (an open side is infinite).
+Bounds parameter_bounds(const TaskConfig& task) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Bounds bounds;
+  for (const auto& p : task.parameters)
+    if (p.min || p.max) bounds[p.name] = {p.min.value_or(-inf), p.max.value_or(inf)};
+  return bounds;
+}
+
+}  // namespace
+
 EstimationOptions estimation_options(const TaskConfig& task) {
   EstimationOptions o;
   o.solve.estimator = to_estimator(task.estimation.estimator);
@@ -22,9 +37,22 @@ EstimationOptions estimation_options(const TaskConfig& task) {
     o.circle_center_y = task.estimation.circle_fit->center_y;
     o.circle_radius = task.estimation.circle_fit->radius;
   }
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  for (const auto& p : task.parameters)
-    if (p.min || p.max) o.bounds[p.name] = {p.min.value_or(-inf), p.max.value_or(inf)};
+  o.bounds = parameter_bounds(task);
+  return o;
+}
+
+RefinementOptions refinement_options(const TaskConfig& task) {
+  RefinementOptions o;
+  if (const auto& fit = task.estimation.circle_fit) {
+    o.point_label = fit->point_label;
+    o.circle_center_x = fit->center_x;
+    o.circle_center_y = fit->center_y;
+    o.circle_radius = fit->radius;
+  }
+  o.huber_scale = task.estimation.refinement.huber_scale;
+  o.max_iterations = task.estimation.refinement.max_iterations;
+  o.max_std = task.estimation.max_std;
+  o.bounds = parameter_bounds(task);
   return o;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace contactid {
 namespace {
@@ -24,11 +25,13 @@ double log_add(double a, double b) {
   return hi + std::log1p(std::exp(std::min(a, b) - hi));
 }
 
-void check_shapes(const Eigen::MatrixXd& scores, const DecoderNetwork& network) {
+// `caller` names the public function in the message: the one the user called.
+void check_shapes(const Eigen::MatrixXd& scores, const DecoderNetwork& network,
+                  const char* caller) {
   const std::size_t S = network.states.size();
   if (static_cast<std::size_t>(scores.cols()) != S || network.allowed.size() != S ||
       network.initial >= S || S == 0 || S > std::numeric_limits<std::uint16_t>::max())
-    throw std::invalid_argument("decode_states: scores and network do not match");
+    throw std::invalid_argument(std::string(caller) + ": scores and network do not match");
 }
 
 }  // namespace
@@ -65,7 +68,7 @@ Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNet
   const std::size_t S = network.states.size();
   const auto n = static_cast<std::size_t>(scores.rows());
   if (n == 0) return {};
-  check_shapes(scores, network);
+  check_shapes(scores, network, "state_posteriors");
   const std::size_t m = std::clamp<std::size_t>(network.min_duration, 1, n);
   auto at = [m](std::size_t s, std::size_t k) { return s * m + k; };
   const std::size_t X = S * m;
@@ -124,7 +127,7 @@ std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
   const std::size_t S = network.states.size();
   const auto n = static_cast<std::size_t>(scores.rows());
   if (n == 0) return {};
-  check_shapes(scores, network);
+  check_shapes(scores, network, "decode_states");
   // Chain of m sub-states per state: k = 0 entered by a change, k = m - 1 the
   // only one that may stay or change.
   const std::size_t m = std::clamp<std::size_t>(network.min_duration, 1, n);

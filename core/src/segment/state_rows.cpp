@@ -44,20 +44,30 @@ StateRows state_rows(const StateModel& state, std::span<const PoseMatrix> poses)
   return out;
 }
 
-Eigen::MatrixXd residual_covariance(const StateModel& state, const PoseMatrix& pose,
-                                    const Eigen::VectorXd& y, const PoseNoise& noise,
-                                    Eigen::Index rows) {
-  const LinearSystem base = rows_at(state, pose);
-  if (base.rows() != rows || rows == 0) return {};
-  const Eigen::VectorXd r0 = base.b - base.A * y;
-  Eigen::MatrixXd J(rows, 6);
+PoseSensitiveRows pose_sensitive_rows(const StateModel& state, const PoseMatrix& pose) {
+  PoseSensitiveRows out;
+  out.rows = rows_at(state, pose);
+  if (out.rows.rows() == 0) return out;
   for (int k = 0; k < 6; ++k) {
     const bool rotate = k >= 3;
     const double step = rotate ? kRotationStep : kPositionStep;
     const LinearSystem moved = rows_at(state, perturbed(pose, k % 3, rotate, step));
-    if (moved.rows() != rows) return {};
-    J.col(k) = (moved.b - moved.A * y - r0) / step;
+    if (moved.rows() != out.rows.rows()) return out;
+    out.dA[static_cast<std::size_t>(k)] = (moved.A - out.rows.A) / step;
+    out.db[static_cast<std::size_t>(k)] = (moved.b - out.rows.b) / step;
   }
+  out.valid = true;
+  return out;
+}
+
+Eigen::MatrixXd residual_covariance(const StateModel& state, const PoseMatrix& pose,
+                                    const Eigen::VectorXd& y, const PoseNoise& noise,
+                                    Eigen::Index rows) {
+  const PoseSensitiveRows sens = pose_sensitive_rows(state, pose);
+  if (!sens.valid || sens.rows.rows() != rows) return {};
+  Eigen::MatrixXd J(rows, 6);
+  for (std::size_t k = 0; k < 6; ++k)
+    J.col(static_cast<Eigen::Index>(k)) = sens.db[k] - sens.dA[k] * y;
   Eigen::Matrix<double, 6, 1> variances;
   variances.head<3>().setConstant(noise.position_std * noise.position_std);
   variances.tail<3>().setConstant(noise.orientation_std * noise.orientation_std);

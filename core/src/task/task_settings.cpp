@@ -1,6 +1,8 @@
-// Reading of the `segmentation:` and `estimation:` blocks. Each value is range
+// Reading of the `segmentation:` and `estimation:` blocks (with
+// `estimation.circle_fit:` and `estimation.refinement:`). Each value is range
 // checked here, so the engines can trust the settings they are given.
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -64,6 +66,29 @@ void read_circle_fit(Context& ctx, const Entry& section, EstimationSettings& out
     if (!section.value[key])
       ctx.problems.error(section.line, section.path, "missing '" + key + "'");
   out.circle_fit = spec;
+}
+
+void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out) {
+  static const std::vector<std::string> keys = {"enabled", "huber_scale", "max_iterations"};
+  for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
+    if (e.key == "enabled") {
+      if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.enabled = *b;
+    } else if (e.key == "huber_scale") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 0.0; },
+              "must be at least 0 (0: plain least squares)"))
+        out.huber_scale = *v;
+    } else if (e.key == "max_iterations") {
+      // Ceres counts iterations in an int.
+      if (auto n = read_count(ctx, e, 1, "must be at least 1")) {
+        if (*n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+          ctx.problems.error(e.line, e.path,
+                             "must be at most " + std::to_string(std::numeric_limits<int>::max()));
+        else
+          out.max_iterations = static_cast<int>(*n);
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -166,8 +191,8 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
 }
 
 void read_estimation(Context& ctx, const Entry& section, EstimationSettings& out) {
-  static const std::vector<std::string> keys = {"estimator", "rank_tolerance", "max_std",
-                                                "circle_fit", "outlier_threshold"};
+  static const std::vector<std::string> keys = {"estimator",  "rank_tolerance",    "max_std",
+                                                "circle_fit", "outlier_threshold", "refinement"};
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
     if (e.key == "estimator") {
       if (auto i = read_choice(ctx, e.value, e.line, e.path, kFitMethods))
@@ -182,6 +207,8 @@ void read_estimation(Context& ctx, const Entry& section, EstimationSettings& out
         out.max_std = *v;
     } else if (e.key == "circle_fit") {
       read_circle_fit(ctx, e, out);
+    } else if (e.key == "refinement") {
+      read_refinement(ctx, e, out.refinement);
     } else if (e.key == "outlier_threshold") {
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x == 0.0 || x >= 3.0; },

@@ -126,6 +126,17 @@ std::optional<double> read_number(Context& ctx, const YAML::Node& node, std::siz
   return std::nullopt;
 }
 
+std::optional<bool> read_bool(Context& ctx, const YAML::Node& node, std::size_t line,
+                              const std::string& path) {
+  if (node.IsScalar()) {
+    const std::string& text = node.Scalar();
+    if (text == "true" || text == "True" || text == "TRUE") return true;
+    if (text == "false" || text == "False" || text == "FALSE") return false;
+  }
+  ctx.problems.error(value_line(node, line), path, "expected true or false, got " + describe(node));
+  return std::nullopt;
+}
+
 std::optional<std::size_t> read_choice(Context& ctx, const YAML::Node& node, std::size_t line,
                                        const std::string& path,
                                        const std::vector<std::string>& choices) {

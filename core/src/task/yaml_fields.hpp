@@ -65,6 +65,12 @@ std::optional<long long> read_integer(Context& ctx, const YAML::Node& node, std:
 std::optional<double> read_number(Context& ctx, const YAML::Node& node, std::size_t line,
                                   const std::string& path);
 
+/// true or false (also True/TRUE, False/FALSE: YAML 1.2's spellings). yaml-cpp
+/// would also take yes/no/on/off/y/n, YAML 1.1's, which read as words: a
+/// value `no` meant as a name would silently turn a feature off.
+std::optional<bool> read_bool(Context& ctx, const YAML::Node& node, std::size_t line,
+                              const std::string& path);
+
 /// One of `choices`, as its index.
 std::optional<std::size_t> read_choice(Context& ctx, const YAML::Node& node, std::size_t line,
                                        const std::string& path,

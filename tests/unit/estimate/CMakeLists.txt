@@ -1,3 +1,3 @@
 contactid_test(NAME test_estimate
-  SOURCES labelled_exact_test.cpp labelled_noise_test.cpp
+  SOURCES labelled_exact_test.cpp labelled_noise_test.cpp labelled_rejection_test.cpp
   LIBRARIES contactid_core contactid_registry contactid_pegsim)

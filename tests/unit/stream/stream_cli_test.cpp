@@ -321,4 +321,70 @@ TEST(StreamCli, WithAnOfflinePriorThePosteriorPicksTheLabelledState) {
   }
 }
 
+// The task file with its window and shortest segment in seconds.
+std::string task_in_seconds(const std::string& window_seconds) {
+  std::string yaml = slurp(kTask);
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"  window: 30", "  window_seconds: " + window_seconds},
+        {"  min_segment_samples: 10", "  min_segment_seconds: 0.2"}}) {
+    const auto at = yaml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) yaml.replace(at, from.size(), to);
+  }
+  const std::string path = tmp("task_seconds.yaml");
+  std::ofstream(path) << yaml;
+  return path;
+}
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t count = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++count;
+  return count;
+}
+
+// As file mode warns (EstimateCli.AWindowOfAFewMillisecondsIsWarnedAbout):
+// the example at ten times its rate makes the task's 30 samples 0.06 s.
+TEST(StreamCli, AWindowOfAFewMillisecondsIsWarnedAboutOnce) {
+  const std::string example = std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole";
+  auto log = contactid::io::read_pose_file(example + "/insertion.csv");
+  for (auto& s : log.samples) s.t /= 10.0;
+  const std::string fast = tmp("fast.csv");
+  {
+    std::ofstream out(fast);
+    contactid::io::write_pose_csv(out, log);
+  }
+  const std::string warning = ": the segmentation window of 30 samples spans 0.06 s at this rate";
+  const CliRun file = shell(kExe + " --stream --task " + kTask + " --input " + fast);
+  ASSERT_EQ(file.code, 0) << file.err;
+  EXPECT_EQ(occurrences(file.err, "warning: " + fast + warning), 1u) << file.err;
+  EXPECT_EQ(occurrences(file.err, "the segmentation window of"), 1u) << file.err;
+  const CliRun piped = shell(kExe + " --stream --task " + kTask + " < " + fast);
+  ASSERT_EQ(piped.code, 0) << piped.err;
+  EXPECT_EQ(occurrences(piped.err, "warning: <stdin>" + warning), 1u) << piped.err;
+  // The warning changes nothing else.
+  EXPECT_EQ(piped.out, file.out);
+
+  // At the example's own 50 Hz the 30 samples span 0.6 s.
+  const CliRun paper =
+      shell(kExe + " --stream --task " + kTask + " --input " + example + "/insertion.csv");
+  ASSERT_EQ(paper.code, 0) << paper.err;
+  EXPECT_EQ(paper.err.find("the segmentation window of"), std::string::npos) << paper.err;
+}
+
+TEST(StreamCli, AShortWindowInSecondsIsWarnedAboutOnceTheRateIsKnown) {
+  const std::string example = std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole";
+  // 0.1 s at 50 Hz: 5 samples.
+  const CliRun short_window = shell(kExe + " --stream --task " + task_in_seconds("0.1") + " < " +
+                                    example + "/insertion.csv");
+  ASSERT_EQ(short_window.code, 0) << short_window.err;
+  EXPECT_EQ(occurrences(short_window.err,
+                        "warning: <stdin>: the segmentation window of 5 samples spans 0.1 s"),
+            1u)
+      << short_window.err;
+  const CliRun paper = shell(kExe + " --stream --task " + task_in_seconds("0.6") + " < " + example +
+                             "/insertion.csv");
+  ASSERT_EQ(paper.code, 0) << paper.err;
+  EXPECT_EQ(paper.err.find("the segmentation window of"), std::string::npos) << paper.err;
+}
+
 }  // namespace

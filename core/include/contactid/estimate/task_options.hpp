@@ -3,6 +3,7 @@
 #pragma once
 
 #include "contactid/estimate/labelled_estimation.hpp"
+#include "contactid/refine/refinement.hpp"
 #include "contactid/task/task_config.hpp"
 
 namespace contactid {
@@ -12,5 +13,11 @@ Estimator to_estimator(FitMethod method);
 /// Whole-interval solves from `estimation:`, per-window solves and window
 /// length from `segmentation:`, the circle fit, and the parameters' bounds.
 EstimationOptions estimation_options(const TaskConfig& task);
+
+/// The joint refinement's options: `estimation.refinement:` (Huber scale,
+/// iterations), the circle fit's label and parameter names, max_std from
+/// `estimation:`, and the same bounds as estimation_options. Whether to refine
+/// at all (`enabled`) is the caller's to read.
+RefinementOptions refinement_options(const TaskConfig& task);
 
 }  // namespace contactid

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -28,12 +29,24 @@ struct StateRows {
 /// The rows of `state` at every pose, as one segment (window constants shared).
 StateRows state_rows(const StateModel& state, std::span<const PoseMatrix> poses);
 
+/// The rows of `state` at one pose (one segment's layout) and their
+/// derivatives in the pose: dA[k], db[k] by position axis k (k < 3) and by
+/// world-frame rotation-vector axis k - 3, by forward differences (any
+/// plugin, no derivatives needed from it). `valid` is false where the model
+/// gives no rows or the number of rows changes under the perturbation (the
+/// model is undefined nearby).
+struct PoseSensitiveRows {
+  bool valid = false;
+  LinearSystem rows;
+  std::array<Eigen::MatrixXd, 6> dA;
+  std::array<Eigen::VectorXd, 6> db;
+};
+PoseSensitiveRows pose_sensitive_rows(const StateModel& state, const PoseMatrix& pose);
+
 /// Covariance of the residual rows b - A y of `state` at `pose`, to first
 /// order in the pose noise: J diag(sp^2 I3, so^2 I3) J^T with J the
-/// derivative of the rows in the position and in a world-frame rotation
-/// vector, by forward differences (any plugin, no derivatives needed from it).
-/// Empty when the number of rows changes under the perturbation (the model
-/// is undefined nearby) or differs from `rows`.
+/// derivative of the rows in the pose (pose_sensitive_rows). Empty when the number of rows changes
+/// under the perturbation (the model is undefined nearby) or differs from `rows`.
 Eigen::MatrixXd residual_covariance(const StateModel& state, const PoseMatrix& pose,
                                     const Eigen::VectorXd& y, const PoseNoise& noise,
                                     Eigen::Index rows);

@@ -128,6 +128,14 @@ struct CircleFitSpec {
   std::size_t line = 0;
 };
 
+/// The `estimation.refinement:` block: the joint refinement that follows the
+/// two-pass estimate (contactid/refine/refinement.hpp, docs/estimation.md).
+struct RefinementSettings {
+  bool enabled = true;
+  double huber_scale = 3.0;  ///< noise stds per sample, >= 0; 0: plain least squares
+  int max_iterations = 100;  ///< Ceres iterations, >= 1
+};
+
 struct EstimationSettings {
   FitMethod estimator = FitMethod::iv;  ///< for the whole-interval estimates
   double rank_tolerance = 1.0e-9;       ///< relative, on the unscaled singular values; in (0, 1)
@@ -137,6 +145,7 @@ struct EstimationSettings {
   /// orientation together) is an outlier and gives no rows; 0: no screening.
   double outlier_threshold = 8.0;
   std::optional<CircleFitSpec> circle_fit;
+  RefinementSettings refinement;
 };
 
 struct TaskConfig {

@@ -12,6 +12,7 @@
 
 #include "contactid/estimate/labelled_estimation.hpp"
 #include "contactid/pose.hpp"
+#include "contactid/refine/refinement.hpp"
 
 namespace contactid::app {
 
@@ -47,6 +48,28 @@ void write_segmentation_csv(std::ostream& out, const EstimationResult& result,
 void print_summary(std::ostream& out, const EstimationResult& result,
                    const std::vector<std::string>& parameter_order,
                    const std::optional<std::map<std::string, double>>& truth);
+
+/// What the joint refinement gave for a run, or why it did not run.
+struct RefinementReport {
+  std::optional<RefinementResult> result;  ///< empty when skipped
+  std::string skipped;                     ///< why it did not run; empty when it ran
+  PoseNoise noise;                         ///< the noise model it weighted the residuals with
+  std::string noise_source;                ///< "task", "estimated" or "segmentation"
+};
+
+/// RESULT.json's "refinement" object: {skipped, identifiable, converged,
+/// reason, ...} as docs/estimation.md lists them; each refined parameter
+/// {value, std, crlb_std, start, two_pass_std_over_crlb}, the last with the
+/// std of `two_pass` (null where the two-pass run did not determine it).
+nlohmann::json refinement_json(const RefinementReport& report, const EstimationResult& two_pass);
+
+/// The two-pass and the refined estimates side by side (value, std,
+/// std/CRLB), beside the truth when given; one line instead when the
+/// refinement was skipped or found nothing identifiable.
+void print_refinement_summary(std::ostream& out, const RefinementReport& report,
+                              const EstimationResult& two_pass,
+                              const std::vector<std::string>& parameter_order,
+                              const std::optional<std::map<std::string, double>>& truth);
 
 /// {"parameters": {name: value}} of a truth JSON (the simulator's format).
 std::map<std::string, double> read_truth(const std::string& path);

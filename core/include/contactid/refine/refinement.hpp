@@ -1,0 +1,85 @@
+// Joint refinement (DESIGN.md section 5): one nonlinear least-squares problem
+// over every segment of every input, the task's global parameters shared by
+// all of them, each segment's window constants its own, and the environment
+// points with the point label (rim points) placed exactly on the circle of the
+// circle-fit parameters: x = cx + R cos g, y = cy + R sin g, one angle g per
+// point. The residuals are the contacts' closure rows, b - A y, at every
+// sample, whitened by their covariance under the pose noise evaluated at the
+// current y (orientation noise enters A as well as b: errors in variables, so
+// the weights move with the estimate), under a Huber loss. This is what every
+// contact plugin gets, since it needs nothing beyond the rows the plugin
+// already gives.
+//
+// It starts from the two-pass result. Ceres solves it and ceres::Covariance
+// gives the covariance. Beside it, the Cramér-Rao bound of the same model is
+// computed from scratch (analytic Jacobians of the rows at the estimate, the
+// window constants and angles eliminated): the oracle for Ceres' covariance
+// and the yardstick for the two-pass stds.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "contactid/closure/state_system.hpp"
+#include "contactid/estimate/labelled_estimation.hpp"
+#include "contactid/segment/pose_noise.hpp"
+
+namespace contactid {
+
+struct RefinementOptions {
+  std::string point_label = "rim";
+  /// Circle-fit parameter names; when all three are set and the start has a
+  /// circle, the labelled points lie on it exactly.
+  std::string circle_center_x, circle_center_y, circle_radius;
+  /// Huber scale on a sample's whitened residual norm, in noise stds; 0 is
+  /// plain least squares.
+  double huber_scale = 3.0;
+  int max_iterations = 100;
+  /// A parameter whose Cramér-Rao std exceeds this (metres) is not identifiable.
+  double max_std = 1.0;
+  /// Beyond this column-scaled condition number of the whitened Jacobian
+  /// the problem is not identifiable. Three insertions from 120 deg apart
+  /// give ~270; one insertion from one heading ~3.5e4, with the centre's
+  /// coordinate across the approach the weak direction (DESIGN.md section 3).
+  double condition_limit = 1e4;
+  /// Plausibility bounds by name (as EstimationOptions::bounds): a state of
+  /// the start outside them does not take part.
+  std::map<std::string, std::pair<double, double>> bounds;
+};
+
+struct RefinedParameter {
+  double value = 0.0;
+  double std = 0.0;       ///< from ceres::Covariance, scaled by `std_scale`
+  double crlb_std = 0.0;  ///< Cramér-Rao bound at the estimate under the noise model
+  double start = 0.0;     ///< the two-pass value it started from
+};
+
+struct RefinementResult {
+  bool identifiable = false;
+  bool converged = false;
+  std::string reason;  ///< why not identifiable or not converged
+  /// Column-scaled condition number of the whitened Jacobian of all blocks
+  /// (globals, window constants, angles), at the start or, once solved, at
+  /// the solution.
+  double condition_number = 0.0;
+  std::map<std::string, RefinedParameter> parameters;  ///< empty unless identifiable
+  std::vector<std::string> states;                     ///< the states that took part
+  std::size_t samples = 0, residuals = 0, unknowns = 0;
+  int iterations = 0;
+  /// Sum of squared whitened residuals at the solution (no loss) and its
+  /// degrees of freedom; when chi2 is beyond its 3-sigma range the noise
+  /// model is too optimistic and the stds are scaled by sqrt(chi2 / dof).
+  double chi2 = 0.0, dof = 0.0, std_scale = 1.0;
+  std::vector<std::string> notes;
+};
+
+/// Refines `start` (the two-pass result of the same states, poses and
+/// segments). Throws std::invalid_argument when the noise model is zero.
+RefinementResult refine(const std::vector<StateModel>& states,
+                        const std::vector<std::vector<PoseMatrix>>& poses,
+                        const EstimationResult& start, const PoseNoise& noise,
+                        const RefinementOptions& options);
+
+}  // namespace contactid

@@ -1,0 +1,211 @@
+#include <cmath>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+#include "contactid/segment/state_rows.hpp"
+#include "refine_problem.hpp"
+
+namespace contactid::refinement {
+namespace {
+
+// Positions, among one segment's locals, of the labelled points' x and y.
+std::map<std::size_t, std::pair<std::size_t, bool>> labelled_point_locals(
+    const StateModel& state, const std::string& label) {
+  std::map<std::size_t, std::pair<std::size_t, bool>> out;  // local -> (point, is_y)
+  std::size_t local = 0, point = 0;
+  for (const BoundContact& contact : state.contacts) {
+    const char* own = contact.descriptor().point_label;
+    const int ix = contact.constant_index("x"), iy = contact.constant_index("y");
+    if (own && label == own && ix >= 0 && iy >= 0) {
+      out[local + static_cast<std::size_t>(ix)] = {point, false};
+      out[local + static_cast<std::size_t>(iy)] = {point, true};
+      ++point;
+    }
+    local += contact.constant_coordinates.size();
+  }
+  return out;
+}
+
+const StateEstimate* estimate_of(const EstimationResult& start, const std::string& name) {
+  for (const auto& e : start.states)
+    if (e.state == name) return &e;
+  return nullptr;
+}
+
+std::optional<std::string> out_of_bounds(const RefinementOptions& options,
+                                         const std::vector<std::string>& names,
+                                         const Eigen::VectorXd& x) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto b = options.bounds.find(names[i]);
+    const double v = x(static_cast<Eigen::Index>(i));
+    if (!std::isfinite(v) ||
+        (b != options.bounds.end() && (v < b->second.first || v > b->second.second)))
+      return names[i] + " = " + std::to_string(v);
+  }
+  return std::nullopt;
+}
+
+class Builder {
+ public:
+  Builder(const EstimationResult& start, Problem& problem) : start_(start), problem_(problem) {}
+
+  std::size_t global(const std::string& name, double fallback) {
+    if (const auto it = global_index_.find(name); it != global_index_.end()) return it->second;
+    const auto p = start_.parameters.find(name);
+    problem_.blocks.push_back(
+        {name, p != start_.parameters.end() ? p->second.value : fallback, true});
+    return global_index_[name] = problem_.blocks.size() - 1;
+  }
+  std::size_t nuisance(std::string name, double value) {
+    problem_.blocks.push_back({std::move(name), value, false});
+    return problem_.blocks.size() - 1;
+  }
+
+ private:
+  const EstimationResult& start_;
+  Problem& problem_;
+  std::map<std::string, std::size_t> global_index_;
+};
+
+}  // namespace
+
+Problem build_problem(const std::vector<StateModel>& states,
+                      const std::vector<std::vector<PoseMatrix>>& poses,
+                      const EstimationResult& start, const PoseNoise& noise,
+                      const RefinementOptions& options) {
+  Problem problem;
+  Builder builder(start, problem);
+  const bool circle_named = !options.circle_center_x.empty() && !options.circle_center_y.empty() &&
+                            !options.circle_radius.empty();
+  problem.circle = circle_named && start.circle.has_value();
+  if (circle_named && !problem.circle)
+    problem.notes.push_back("no circle in the start: the " + options.point_label +
+                            " points are refined as free points");
+  std::size_t cx = 0, cy = 0, radius = 0;
+  if (problem.circle) {
+    cx = builder.global(options.circle_center_x, start.circle->center.x());
+    cy = builder.global(options.circle_center_y, start.circle->center.y());
+    radius = builder.global(options.circle_radius, start.circle->radius);
+  }
+  const std::array<double, 6> stds{noise.position_std,    noise.position_std,
+                                   noise.position_std,    noise.orientation_std,
+                                   noise.orientation_std, noise.orientation_std};
+
+  for (const StateModel& state : states) {
+    const StateEstimate* est = estimate_of(start, state.name);
+    if (!est || est->segments.empty()) continue;
+    const Solution& sol = est->solution;
+    if (!sol.identifiable) {
+      problem.notes.push_back("state " + state.name +
+                              " left out: its two-pass estimate is not identifiable");
+      continue;
+    }
+    const StateLayout layout = state_layout(state, est->segments.size());
+    const std::vector<std::string> names = layout.names();
+    if (const auto why = out_of_bounds(options, names, sol.x)) {
+      problem.notes.push_back("state " + state.name + " left out: its two-pass estimate has " +
+                              *why + ", outside the bounds");
+      continue;
+    }
+    const auto points = problem.circle ? labelled_point_locals(state, options.point_label)
+                                       : std::map<std::size_t, std::pair<std::size_t, bool>>{};
+    std::vector<YEntry> globals;
+    for (std::size_t g = 0; g < layout.globals.size(); ++g)
+      globals.push_back({YEntry::Kind::direct,
+                         builder.global(layout.globals[g], sol.x(static_cast<Eigen::Index>(g))), 0,
+                         0});
+    problem.states.push_back(state.name);
+
+    for (std::size_t s = 0; s < est->segments.size(); ++s) {
+      const Segment& seg = start.segments[est->segments[s]];
+      const std::string prefix = state.name + "[" + std::to_string(est->segments[s]) + "].";
+      std::vector<YEntry> y = globals;
+      std::map<std::size_t, std::size_t> angle_of_point;
+      for (std::size_t l = 0; l < layout.locals.size(); ++l) {
+        const double value = sol.x(static_cast<Eigen::Index>(layout.local_column(s, l)));
+        const auto p = points.find(l);
+        if (p == points.end()) {
+          y.push_back(
+              {YEntry::Kind::direct, builder.nuisance(prefix + layout.locals[l], value), 0, 0});
+          continue;
+        }
+        auto [point, is_y] = p->second;
+        if (!angle_of_point.count(point)) {
+          // The start point's direction from the start circle's centre.
+          std::size_t lx = l, ly = l;
+          for (const auto& [other, where] : points)
+            if (where.first == point) (where.second ? ly : lx) = other;
+          const double px = sol.x(static_cast<Eigen::Index>(layout.local_column(s, lx)));
+          const double py = sol.x(static_cast<Eigen::Index>(layout.local_column(s, ly)));
+          angle_of_point[point] = builder.nuisance(
+              prefix + layout.locals[lx] + ".angle",
+              std::atan2(py - start.circle->center.y(), px - start.circle->center.x()));
+        }
+        y.push_back({is_y ? YEntry::Kind::rim_y : YEntry::Kind::rim_x, angle_of_point[point],
+                     is_y ? cy : cx, radius});
+      }
+      const auto& input = poses.at(seg.input);
+      for (std::size_t i = seg.first; i <= seg.last && i < input.size(); ++i) {
+        PoseSensitiveRows rows = pose_sensitive_rows(state, input[i]);
+        if (!rows.valid) continue;
+        if (rows.rows.rows() > refinement::kMaxSampleRows)
+          throw std::invalid_argument(
+              "refine: state " + state.name + " gives " + std::to_string(rows.rows.rows()) +
+              " rows per sample; at most " + std::to_string(refinement::kMaxSampleRows) +
+              " are supported");
+        SampleRows sample;
+        sample.A = std::move(rows.rows.A);
+        sample.b = std::move(rows.rows.b);
+        for (std::size_t k = 0; k < 6; ++k) {
+          sample.dA[k] = stds[k] * rows.dA[k];
+          sample.db[k] = stds[k] * rows.db[k];
+        }
+        sample.y = y;
+        problem.samples.push_back(std::move(sample));
+      }
+    }
+  }
+  if (problem.states.empty()) problem.notes.push_back("no state with segments to refine");
+  return problem;
+}
+
+Eigen::VectorXd assemble_y(const SampleRows& s, const std::vector<double>& v) {
+  Eigen::VectorXd y(static_cast<Eigen::Index>(s.y.size()));
+  for (std::size_t j = 0; j < s.y.size(); ++j) {
+    const YEntry& e = s.y[j];
+    const auto jj = static_cast<Eigen::Index>(j);
+    switch (e.kind) {
+      case YEntry::Kind::direct:
+        y(jj) = v[e.block];
+        break;
+      case YEntry::Kind::rim_x:
+        y(jj) = v[e.centre] + v[e.radius] * std::cos(v[e.block]);
+        break;
+      case YEntry::Kind::rim_y:
+        y(jj) = v[e.centre] + v[e.radius] * std::sin(v[e.block]);
+        break;
+    }
+  }
+  return y;
+}
+
+std::vector<YPartial> y_partials(const SampleRows& s, const std::vector<double>& v) {
+  std::vector<YPartial> out;
+  for (std::size_t j = 0; j < s.y.size(); ++j) {
+    const YEntry& e = s.y[j];
+    const auto jj = static_cast<Eigen::Index>(j);
+    if (e.kind == YEntry::Kind::direct) {
+      out.push_back({jj, e.block, 1.0});
+      continue;
+    }
+    const double g = v[e.block], R = v[e.radius];
+    const bool is_y = e.kind == YEntry::Kind::rim_y;
+    out.push_back({jj, e.centre, 1.0});
+    out.push_back({jj, e.radius, is_y ? std::sin(g) : std::cos(g)});
+    out.push_back({jj, e.block, is_y ? R * std::cos(g) : -R * std::sin(g)});
+  }
+  return out;
+}
+
+}  // namespace contactid::refinement

@@ -1,0 +1,81 @@
+#include "crlb.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "whitened_residual.hpp"
+
+namespace contactid::refinement {
+
+Eigen::MatrixXd residual_factor(const SampleRows& s, const Eigen::VectorXd& y) {
+  Eigen::MatrixXd D(s.A.rows(), 6);
+  for (std::size_t k = 0; k < 6; ++k) D.col(static_cast<Eigen::Index>(k)) = s.db[k] - s.dA[k] * y;
+  Eigen::MatrixXd C = D * D.transpose();
+  C.diagonal() *= 1.0 + kCovarianceFloor;
+  return Eigen::LLT<Eigen::MatrixXd>(C).matrixL();
+}
+
+Information fisher_information(const Problem& problem, const std::vector<double>& values,
+                               double condition_limit) {
+  const auto nb = static_cast<Eigen::Index>(problem.blocks.size());
+  Information info;
+  info.fisher = Eigen::MatrixXd::Zero(nb, nb);
+  for (const SampleRows& s : problem.samples) {
+    const Eigen::VectorXd y = assemble_y(s, values);
+    const Eigen::MatrixXd L = residual_factor(s, y);
+    // Sparse dy/d(blocks) gathered into the blocks this sample touches.
+    std::vector<std::size_t> touched;
+    for (const YPartial& p : y_partials(s, values))
+      if (std::find(touched.begin(), touched.end(), p.block) == touched.end())
+        touched.push_back(p.block);
+    Eigen::MatrixXd M =
+        Eigen::MatrixXd::Zero(s.A.cols(), static_cast<Eigen::Index>(touched.size()));
+    for (const YPartial& p : y_partials(s, values)) {
+      const auto col = std::find(touched.begin(), touched.end(), p.block) - touched.begin();
+      M(p.entry, col) += p.value;
+    }
+    const Eigen::MatrixXd J = L.triangularView<Eigen::Lower>().solve(-(s.A * M));
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    for (std::size_t a = 0; a < touched.size(); ++a)
+      for (std::size_t b = 0; b < touched.size(); ++b)
+        info.fisher(static_cast<Eigen::Index>(touched[a]), static_cast<Eigen::Index>(touched[b])) +=
+            JtJ(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+  }
+  // Column scaling makes the condition number independent of units (an angle
+  // block against a length block).
+  const Eigen::VectorXd diag = info.fisher.diagonal();
+  Eigen::VectorXd scale(nb);
+  for (Eigen::Index i = 0; i < nb; ++i) scale(i) = diag(i) > 0 ? 1.0 / std::sqrt(diag(i)) : 0.0;
+  const Eigen::MatrixXd scaled = scale.asDiagonal() * info.fisher * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
+  const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(nb - 1);
+  info.condition_number =
+      lo > 0 && hi > 0 ? std::sqrt(hi / lo) : std::numeric_limits<double>::infinity();
+  {
+    std::ostringstream dir;
+    const Eigen::VectorXd v = eig.eigenvectors().col(0);
+    bool first = true;
+    for (Eigen::Index i = 0; i < nb; ++i)
+      if (std::abs(v(i)) > 0.1) {
+        dir << (first ? "" : " + ") << std::setprecision(2) << v(i) << "*"
+            << problem.blocks[static_cast<std::size_t>(i)].name;
+        first = false;
+      }
+    info.weakest_direction = dir.str();
+  }
+  if (!(info.condition_number <= condition_limit)) return info;
+  // Inverse through the scaled eigen-decomposition (already computed, and
+  // symmetric positive definite here).
+  const Eigen::MatrixXd inv_scaled = eig.eigenvectors() *
+                                     eig.eigenvalues().cwiseInverse().asDiagonal() *
+                                     eig.eigenvectors().transpose();
+  info.covariance = scale.asDiagonal() * inv_scaled * scale.asDiagonal();
+  return info;
+}
+
+}  // namespace contactid::refinement

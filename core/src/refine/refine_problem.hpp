@@ -1,0 +1,69 @@
+// The refinement's problem as plain data: scalar parameter blocks and, per
+// sample, its closure rows with their pose derivatives and the map from the
+// blocks to the state's unknown vector y. Built once from the two-pass
+// result; the Ceres problem and the Cramér-Rao bound both read it.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "contactid/refine/refinement.hpp"
+
+namespace contactid::refinement {
+
+/// How one entry of a state's unknown vector y comes from the blocks.
+/// rim_x: x = blocks[a] + blocks[c] cos(blocks[g]); rim_y: y = blocks[b] +
+/// blocks[c] sin(blocks[g]) (a, b = circle centre, c = radius, g = angle).
+struct YEntry {
+  enum class Kind { direct, rim_x, rim_y } kind = Kind::direct;
+  std::size_t block = 0;               ///< direct: the block; rim: the angle
+  std::size_t centre = 0, radius = 0;  ///< rim: the centre coordinate's and the radius' block
+};
+
+/// Rows of one sample over all of a state's contacts (c23 has 4); the
+/// residual's whitening works on the stack up to this.
+inline constexpr Eigen::Index kMaxSampleRows = 8;
+
+/// One sample's rows. dA[k], db[k] are already multiplied by the noise std
+/// of pose axis k, so the residual's covariance is sum_k d_k d_k^T with
+/// d_k = db[k] - dA[k] y.
+struct SampleRows {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  std::array<Eigen::MatrixXd, 6> dA;
+  std::array<Eigen::VectorXd, 6> db;
+  std::vector<YEntry> y;  ///< one per column of A
+};
+
+struct Block {
+  std::string name;  ///< a global's name, or "<state>[<segment>].<local>", or "...angle"
+  double value = 0.0;
+  bool global = false;  ///< a task parameter (reported), not a nuisance
+};
+
+struct Problem {
+  std::vector<Block> blocks;
+  std::vector<SampleRows> samples;
+  std::vector<std::string> states;
+  std::vector<std::string> notes;
+  bool circle = false;  ///< the labelled points lie on the circle
+};
+
+/// Builds the problem; an empty `samples` means nothing to refine (notes say why).
+Problem build_problem(const std::vector<StateModel>& states,
+                      const std::vector<std::vector<PoseMatrix>>& poses,
+                      const EstimationResult& start, const PoseNoise& noise,
+                      const RefinementOptions& options);
+
+/// y of a sample from block values, and dy/d(blocks) as (column of A, block, value).
+Eigen::VectorXd assemble_y(const SampleRows& s, const std::vector<double>& values);
+struct YPartial {
+  Eigen::Index entry;
+  std::size_t block;
+  double value;
+};
+std::vector<YPartial> y_partials(const SampleRows& s, const std::vector<double>& values);
+
+}  // namespace contactid::refinement

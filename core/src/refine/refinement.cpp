@@ -1,0 +1,261 @@
+#include "contactid/refine/refinement.hpp"
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "crlb.hpp"
+#include "refine_problem.hpp"
+#include "whitened_residual.hpp"
+
+namespace contactid {
+namespace {
+
+using refinement::Problem;
+using refinement::SampleRows;
+using refinement::YEntry;
+
+// Ceres' autodiff evaluates y from the sample's blocks (in the order it was
+// given them) and the whitened residual from y.
+class SampleCost {
+ public:
+  SampleCost(const SampleRows& rows, std::vector<std::size_t> blocks)
+      : rows_(rows), blocks_(std::move(blocks)) {}
+
+  template <typename T>
+  bool operator()(T const* const* p, T* residual) const {
+    using std::cos;
+    using std::sin;
+    std::vector<T> y(rows_.y.size());
+    for (std::size_t j = 0; j < rows_.y.size(); ++j) {
+      const YEntry& e = rows_.y[j];
+      const T& v = p[local(e.block)][0];
+      switch (e.kind) {
+        case YEntry::Kind::direct:
+          y[j] = v;
+          break;
+        case YEntry::Kind::rim_x:
+          y[j] = p[local(e.centre)][0] + p[local(e.radius)][0] * cos(v);
+          break;
+        case YEntry::Kind::rim_y:
+          y[j] = p[local(e.centre)][0] + p[local(e.radius)][0] * sin(v);
+          break;
+      }
+    }
+    refinement::whitened_residual(rows_, y.data(), residual);
+    return true;
+  }
+
+ private:
+  std::size_t local(std::size_t block) const {
+    return static_cast<std::size_t>(std::find(blocks_.begin(), blocks_.end(), block) -
+                                    blocks_.begin());
+  }
+  const SampleRows& rows_;
+  std::vector<std::size_t> blocks_;
+};
+
+std::vector<std::size_t> blocks_of(const SampleRows& s) {
+  std::vector<std::size_t> out;
+  auto add = [&](std::size_t b) {
+    if (std::find(out.begin(), out.end(), b) == out.end()) out.push_back(b);
+  };
+  for (const YEntry& e : s.y) {
+    add(e.block);
+    if (e.kind != YEntry::Kind::direct) {
+      add(e.centre);
+      add(e.radius);
+    }
+  }
+  return out;
+}
+
+double chi_square(const Problem& problem, const std::vector<double>& values) {
+  double sum = 0.0;
+  for (const SampleRows& s : problem.samples) {
+    const Eigen::VectorXd y = refinement::assemble_y(s, values);
+    Eigen::VectorXd r(s.A.rows());
+    refinement::whitened_residual(s, y.data(), r.data());
+    sum += r.squaredNorm();
+  }
+  return sum;
+}
+
+// ceres::Covariance of the global blocks; empty when it cannot be computed.
+Eigen::MatrixXd ceres_covariance(ceres::Problem& cp, std::vector<double>& values,
+                                 const std::vector<std::size_t>& globals) {
+  ceres::Covariance::Options options;
+  // QR of the Jacobian itself, not an SVD of J^T J: the blocks mix units
+  // (angles, metres), so the unscaled J^T J of a well-posed problem can have
+  // a reciprocal condition number near 1e-14, which DENSE_SVD calls rank
+  // deficient. Identifiability is judged on the scaled information instead
+  // (fisher_information), before this is called.
+  options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(options);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (std::size_t a : globals)
+    for (std::size_t b : globals)
+      if (a <= b) pairs.emplace_back(&values[a], &values[b]);
+  if (!covariance.Compute(pairs, &cp)) return {};
+  const auto n = static_cast<Eigen::Index>(globals.size());
+  Eigen::MatrixXd C(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i; j < n; ++j) {
+      double c = 0.0;
+      covariance.GetCovarianceBlock(&values[globals[static_cast<std::size_t>(i)]],
+                                    &values[globals[static_cast<std::size_t>(j)]], &c);
+      C(i, j) = C(j, i) = c;
+    }
+  return C;
+}
+
+std::string not_identifiable(const refinement::Information& info,
+                             const RefinementOptions& options) {
+  std::ostringstream out;
+  out << "not identifiable: condition number " << std::setprecision(3) << info.condition_number
+      << " (limit " << options.condition_limit << "), weakest direction " << info.weakest_direction;
+  return out.str();
+}
+
+// When the points do not pin a circle (one insertion from one heading: two
+// clusters), the rest can still be refined with the points free; the circle's
+// parameters then keep their two-pass values, and the notes say why.
+RefinementResult without_circle(const std::vector<StateModel>& states,
+                                const std::vector<std::vector<PoseMatrix>>& poses,
+                                const EstimationResult& start, const PoseNoise& noise,
+                                RefinementOptions options, const std::string& why) {
+  options.circle_center_x.clear();
+  options.circle_center_y.clear();
+  options.circle_radius.clear();
+  RefinementResult result = refine(states, poses, start, noise, options);
+  std::erase_if(result.notes, [](const std::string& n) { return n.rfind("no circle", 0) == 0; });
+  result.notes.insert(result.notes.begin(),
+                      "with the " + options.point_label + " points on one circle, " + why +
+                          "; refined with the points free, the circle's parameters not refined");
+  return result;
+}
+
+}  // namespace
+
+RefinementResult refine(const std::vector<StateModel>& states,
+                        const std::vector<std::vector<PoseMatrix>>& poses,
+                        const EstimationResult& start, const PoseNoise& noise,
+                        const RefinementOptions& options) {
+  if (!(noise.position_std > 0.0) && !(noise.orientation_std > 0.0))
+    throw std::invalid_argument(
+        "refine: the pose noise model is zero; the residuals cannot be weighted");
+  RefinementResult result;
+  Problem problem = refinement::build_problem(states, poses, start, noise, options);
+  result.notes = problem.notes;
+  result.states = problem.states;
+  if (problem.samples.empty()) {
+    result.reason = "nothing to refine";
+    return result;
+  }
+  std::vector<double> values;
+  for (const auto& b : problem.blocks) values.push_back(b.value);
+
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem cp(problem_options);
+  for (const SampleRows& s : problem.samples) {
+    std::vector<std::size_t> blocks = blocks_of(s);
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<SampleCost, 4>(new SampleCost(s, blocks));
+    std::vector<double*> pointers;
+    for (std::size_t b : blocks) {
+      cost->AddParameterBlock(1);
+      pointers.push_back(&values[b]);
+    }
+    cost->SetNumResiduals(static_cast<int>(s.A.rows()));
+    ceres::LossFunction* loss =
+        options.huber_scale > 0.0
+            ? new ceres::HuberLoss(options.huber_scale * std::sqrt(static_cast<double>(s.A.rows())))
+            : nullptr;
+    cp.AddResidualBlock(cost, loss, pointers);
+    result.residuals += static_cast<std::size_t>(s.A.rows());
+  }
+  result.samples = problem.samples.size();
+  result.unknowns = problem.blocks.size();
+
+  // A direction the data does not excite would let the solver wander along
+  // it until the iteration limit: say so from the start instead.
+  if (const refinement::Information at_start =
+          refinement::fisher_information(problem, values, options.condition_limit);
+      at_start.covariance.size() == 0) {
+    if (problem.circle)
+      return without_circle(states, poses, start, noise, options,
+                            not_identifiable(at_start, options));
+    result.condition_number = at_start.condition_number;
+    result.reason = not_identifiable(at_start, options);
+    return result;
+  }
+
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
+                                  ? ceres::SPARSE_NORMAL_CHOLESKY
+                                  : ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = 1e-14;
+  solver.gradient_tolerance = 1e-16;
+  solver.parameter_tolerance = 1e-14;
+  solver.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &cp, &summary);
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  if (!result.converged) {
+    result.reason = "the refinement did not converge: " + summary.message;
+    if (problem.circle) return without_circle(states, poses, start, noise, options, result.reason);
+    return result;
+  }
+
+  const refinement::Information info =
+      refinement::fisher_information(problem, values, options.condition_limit);
+  result.condition_number = info.condition_number;
+  if (info.covariance.size() == 0) {
+    result.reason = not_identifiable(info, options);
+    if (problem.circle) return without_circle(states, poses, start, noise, options, result.reason);
+    return result;
+  }
+  std::vector<std::size_t> globals;
+  for (std::size_t b = 0; b < problem.blocks.size(); ++b)
+    if (problem.blocks[b].global) globals.push_back(b);
+  const Eigen::MatrixXd C = ceres_covariance(cp, values, globals);
+  if (C.size() == 0) {
+    result.reason = "not identifiable: ceres::Covariance found the problem rank deficient";
+    return result;
+  }
+  result.chi2 = chi_square(problem, values);
+  result.dof = static_cast<double>(result.residuals) - static_cast<double>(result.unknowns);
+  if (result.dof > 0 && result.chi2 > result.dof + 3.0 * std::sqrt(2.0 * result.dof)) {
+    result.std_scale = std::sqrt(result.chi2 / result.dof);
+    result.notes.push_back("the residuals exceed the noise model (chi2/dof = " +
+                           std::to_string(result.chi2 / result.dof) +
+                           "): the stds are scaled by sqrt(chi2/dof)");
+  }
+  for (std::size_t i = 0; i < globals.size(); ++i) {
+    const std::size_t b = globals[i];
+    const auto ii = static_cast<Eigen::Index>(i), bb = static_cast<Eigen::Index>(b);
+    RefinedParameter p;
+    p.value = values[b];
+    p.std = result.std_scale * std::sqrt(std::max(0.0, C(ii, ii)));
+    p.crlb_std = std::sqrt(std::max(0.0, info.covariance(bb, bb)));
+    p.start = problem.blocks[b].value;
+    if (!(p.crlb_std <= options.max_std)) {
+      result.notes.push_back(problem.blocks[b].name + " not identifiable: Cramér-Rao std " +
+                             std::to_string(p.crlb_std) + " m");
+      continue;
+    }
+    result.parameters[problem.blocks[b].name] = p;
+  }
+  result.identifiable = !result.parameters.empty();
+  if (!result.identifiable) result.reason = "not identifiable: no parameter within max_std";
+  return result;
+}
+
+}  // namespace contactid

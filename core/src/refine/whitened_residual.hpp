@@ -1,0 +1,50 @@
+// A sample's whitened residual, L^-1 (b - A y) with L L^T the residual's
+// covariance under the pose noise at this y, written once for doubles and
+// for Ceres' Jets (the covariance moves with y: orientation noise enters A).
+#pragma once
+
+#include <cmath>
+
+#include "refine_problem.hpp"
+
+namespace contactid::refinement {
+
+/// Relative floor on the covariance's diagonal: keeps the Cholesky factor
+/// defined where a row happens to be insensitive to the pose.
+inline constexpr double kCovarianceFloor = 1e-12;
+
+/// `y` has one entry per column of s.A; `out` one per row.
+template <typename T>
+void whitened_residual(const SampleRows& s, const T* y, T* out) {
+  using std::sqrt;
+  const Eigen::Index m = s.A.rows(), n = s.A.cols();
+  T e[kMaxSampleRows], d[6][kMaxSampleRows], L[kMaxSampleRows][kMaxSampleRows];
+  for (Eigen::Index i = 0; i < m; ++i) {
+    e[i] = T(s.b(i));
+    for (Eigen::Index j = 0; j < n; ++j) e[i] -= s.A(i, j) * y[j];
+    for (std::size_t k = 0; k < 6; ++k) {
+      d[k][i] = T(s.db[k](i));
+      for (Eigen::Index j = 0; j < n; ++j) d[k][i] -= s.dA[k](i, j) * y[j];
+    }
+  }
+  // Cholesky of C = sum_k d_k d_k^T, row by row.
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j <= i; ++j) {
+      T c = T(0.0);
+      for (std::size_t k = 0; k < 6; ++k) c += d[k][i] * d[k][j];
+      if (i == j) c *= T(1.0 + kCovarianceFloor);
+      for (Eigen::Index q = 0; q < j; ++q) c -= L[i][q] * L[j][q];
+      L[i][j] = i == j ? sqrt(c) : c / L[j][j];
+    }
+  for (Eigen::Index i = 0; i < m; ++i) {
+    T v = e[i];
+    for (Eigen::Index q = 0; q < i; ++q) v -= L[i][q] * out[q];
+    out[i] = v / L[i][i];
+  }
+}
+
+/// The Cholesky factor L of the residual covariance at y (doubles), for the
+/// Cramér-Rao bound, whose whitening is held at the estimate.
+Eigen::MatrixXd residual_factor(const SampleRows& s, const Eigen::VectorXd& y);
+
+}  // namespace contactid::refinement

@@ -1,0 +1,116 @@
+// The refinement on exact simulated poses: it recovers the truth from a start
+// that is off, its ceres::Covariance equals the from-scratch Cramér-Rao
+// bound, data that cannot pin the circle falls back to free points, and bad
+// input is refused.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "refine_support.hpp"
+
+namespace contactid::test {
+namespace {
+
+sim::SimConfig exact_config(int insertions = 3) {
+  sim::SimConfig c;
+  c.position_noise = 0.0;
+  c.orientation_noise = 0.0;
+  c.insertions = insertions;
+  return c;
+}
+
+// The noise model only weights the rows: on exact data any scale gives the
+// same solution, and a small one keeps the Huber loss out of the way.
+PoseNoise small_noise() { return PoseNoise{1e-6, 1e-6 * 17.453292519943295, 0}; }
+
+TEST(RefineExact, RecoversEveryParameterFromAStartThatIsOff) {
+  const sim::SimResult sim = sim::simulate(exact_config());
+  EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());
+  for (auto& [name, p] : start.parameters) p.value += 3e-4;
+  ASSERT_TRUE(start.circle);
+  start.circle->center += Eigen::Vector2d(3e-4, -3e-4);
+  start.circle->radius += 3e-4;
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
+  const RefinementResult r =
+      refine(tangent_states(), poses, start, small_noise(), refinement_options());
+  ASSERT_TRUE(r.identifiable) << r.reason;
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.std_scale, 1.0);
+  for (const auto& name : peg_parameters()) {
+    ASSERT_TRUE(r.parameters.count(name)) << name;
+    const RefinedParameter& p = r.parameters.at(name);
+    EXPECT_NEAR(p.value, truth(sim, name), 1e-9) << name;
+    EXPECT_NEAR(p.start, truth(sim, name) + 3e-4, 1e-6) << name;
+  }
+}
+
+TEST(RefineExact, CeresCovarianceEqualsTheCramerRaoBound) {
+  // At exact data the residuals vanish, so the terms in which the two differ
+  // (the weights' dependence on y, the loss) vanish too.
+  const RefinedRun run = refined_run(exact_config(), default_noise());
+  ASSERT_TRUE(run.refined.identifiable) << run.refined.reason;
+  for (const auto& name : peg_parameters()) {
+    const RefinedParameter& p = run.refined.parameters.at(name);
+    EXPECT_GT(p.crlb_std, 0.0) << name;
+    EXPECT_NEAR(p.std / p.crlb_std, 1.0, 1e-6) << name;
+  }
+  EXPECT_LT(run.refined.condition_number, 1e3);
+}
+
+TEST(RefineExact, OneInsertionFromOneHeadingRefinesWithTheRimPointsFree) {
+  // Near rim and far wall only: no circle through two clusters.
+  const sim::SimResult sim = sim::simulate(exact_config(1));
+  const EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
+  const RefinementResult r =
+      refine(tangent_states(), poses, start, small_noise(), refinement_options());
+  ASSERT_TRUE(r.identifiable) << r.reason;
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.front().find("not identifiable: condition number"), std::string::npos)
+      << r.notes.front();
+  EXPECT_NE(r.notes.front().find("hole_center_y"), std::string::npos) << r.notes.front();
+  for (const char* name : {"hole_center_x", "hole_center_y", "hole_radius"})
+    EXPECT_FALSE(r.parameters.count(name)) << name;
+  for (const char* name : {"peg_radius", "peg_length", "surface_height"}) {
+    ASSERT_TRUE(r.parameters.count(name)) << name;
+    EXPECT_NEAR(r.parameters.at(name).value, truth(sim, name), 1e-9) << name;
+  }
+}
+
+TEST(RefineExact, WithoutCircleNamesTheRimPointsStayFree) {
+  const sim::SimResult sim = sim::simulate(exact_config());
+  const EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
+  RefinementOptions options = refinement_options();
+  options.circle_radius.clear();
+  const RefinementResult r = refine(tangent_states(), poses, start, small_noise(), options);
+  ASSERT_TRUE(r.identifiable) << r.reason;
+  EXPECT_EQ(r.parameters.size(), 3u);
+  EXPECT_NEAR(r.parameters.at("peg_radius").value, truth(sim, "peg_radius"), 1e-9);
+}
+
+TEST(RefineExact, AZeroNoiseModelIsRefused) {
+  const sim::SimResult sim = sim::simulate(exact_config(1));
+  const EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
+  EXPECT_THROW(refine(tangent_states(), poses, start, PoseNoise{}, refinement_options()),
+               std::invalid_argument);
+}
+
+TEST(RefineExact, StatesOutsideTheBoundsTakeNoPart) {
+  const sim::SimResult sim = sim::simulate(exact_config(1));
+  const EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
+  RefinementOptions options = refinement_options();
+  // Every state of the simulated insertion (c1, c2, c23) has the height.
+  options.bounds["surface_height"] = {0.5, 1.0};
+  const RefinementResult r = refine(tangent_states(), poses, start, small_noise(), options);
+  EXPECT_FALSE(r.identifiable);
+  EXPECT_TRUE(r.parameters.empty());
+  EXPECT_TRUE(r.states.empty());
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.front().find("outside the bounds"), std::string::npos) << r.notes.front();
+}
+
+}  // namespace
+}  // namespace contactid::test

@@ -1,0 +1,106 @@
+// The refinement on noisy simulated insertions (0.05 mm, 0.05 deg, 50 Hz,
+// segmented by the true labels), over seeds: its errors against the
+// two-pass ones and against the Cramér-Rao bound, the coverage of its 95%
+// intervals, and chi2/dof against the noise model (docs/accuracy.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "build_budget.hpp"
+#include "refine_support.hpp"
+
+namespace contactid::test {
+namespace {
+
+struct Tally {
+  double two_pass_sq = 0.0, refined_sq = 0.0, crlb_sum = 0.0, error_sum = 0.0;
+  int covered = 0, runs = 0;
+  double two_pass_rms() const { return std::sqrt(two_pass_sq / runs); }
+  double refined_rms() const { return std::sqrt(refined_sq / runs); }
+  double mean_crlb() const { return crlb_sum / runs; }
+  double mean_error() const { return error_sum / runs; }
+};
+
+std::map<std::string, Tally> tally_seeds(int seeds, const sim::SimConfig& base, double& chi2_sum) {
+  std::map<std::string, Tally> t;
+  chi2_sum = 0.0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    sim::SimConfig c = base;
+    c.seed = static_cast<std::uint64_t>(seed);
+    const RefinedRun run = refined_run(c, default_noise());
+    EXPECT_TRUE(run.refined.identifiable) << "seed " << seed << ": " << run.refined.reason;
+    if (!run.refined.identifiable) continue;
+    chi2_sum += run.refined.chi2 / run.refined.dof;
+    for (const auto& name : peg_parameters()) {
+      const double truth_value = truth(run.sim, name);
+      const RefinedParameter& p = run.refined.parameters.at(name);
+      Tally& x = t[name];
+      const double e2 = run.two_pass.parameters.at(name).value - truth_value;
+      const double e = p.value - truth_value;
+      x.two_pass_sq += e2 * e2;
+      x.refined_sq += e * e;
+      x.crlb_sum += p.crlb_std;
+      x.error_sum += e / p.crlb_std;
+      x.covered += std::abs(e) <= 1.96 * p.std;
+      ++x.runs;
+    }
+  }
+  return t;
+}
+
+// The simulator's default noisy log with three insertions 120 deg apart.
+sim::SimConfig default_insertions() {
+  sim::SimConfig config;
+  config.position_noise = 0.05e-3;
+  config.orientation_noise = 0.05 * sim::kDeg;
+  config.insertions = 3;
+  return config;
+}
+
+TEST(RefineNoise, OverSeedsItBeatsTheTwoPassAndReachesTheBound) {
+  const int seeds = for_this_build(50, 3);
+  sim::SimConfig config = default_insertions();
+  double chi2_sum = 0.0;
+  const auto t = tally_seeds(seeds, config, chi2_sum);
+  ASSERT_EQ(t.size(), peg_parameters().size());
+  // The noise model is the simulator's: chi2/dof is 1 within its spread
+  // (dof ~ 2,600 per seed).
+  EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
+  for (const auto& [name, x] : t) {
+    SCOPED_TRACE(name);
+    EXPECT_LE(x.refined_rms(), x.two_pass_rms());
+    if (kSanitizedBuild) continue;  // a few seeds: no statistics
+    if (name == "peg_radius" || name == "hole_radius") {
+      // Known: both carry a second-order errors-in-variables bias of about
+      // -1.2 bound stds at this noise (-0.36 at 0.3x the noise, as sigma^2),
+      // measured over these 50 seeds; their RMS is 1.6x the bound and their
+      // coverage 78-80% (docs/accuracy.md). Held here so that it cannot grow.
+      EXPECT_LT(x.refined_rms(), 1.8 * x.mean_crlb());
+      EXPECT_GT(x.mean_error(), -1.5);
+      EXPECT_LT(x.mean_error(), 0.0);
+      continue;
+    }
+    EXPECT_LE(x.refined_rms(), 1.2 * x.mean_crlb());
+    EXPECT_GE(x.covered, 45);  // 90% of 50
+    EXPECT_LE(x.covered, 50);
+  }
+}
+
+TEST(RefineNoise, LittleRockingInC1StillPinsHeightAndLength) {
+  // +-3 deg of rocking: c1 alone separates h from L poorly (DESIGN.md
+  // section 3); sharing them with c2 and c23 in one problem does not need it.
+  const int seeds = for_this_build(20, 2);
+  sim::SimConfig config = default_insertions();
+  config.rocking_amplitude = 3.0 * sim::kDeg;
+  double chi2_sum = 0.0;
+  const auto t = tally_seeds(seeds, config, chi2_sum);
+  for (const char* name : {"surface_height", "peg_length"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(t.count(name));
+    EXPECT_LE(t.at(name).refined_rms(), 0.5 * t.at(name).two_pass_rms());
+  }
+}
+
+}  // namespace
+}  // namespace contactid::test

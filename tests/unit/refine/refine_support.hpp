@@ -1,0 +1,44 @@
+// Simulated insertions, their two-pass estimate from the true labels, and
+// its refinement: what the refinement tests share.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "contactid/refine/refinement.hpp"
+#include "labelled_run.hpp"
+
+namespace contactid::test {
+
+inline const std::vector<std::string>& peg_parameters() {
+  static const std::vector<std::string> names{"peg_radius",    "peg_length",    "surface_height",
+                                              "hole_center_x", "hole_center_y", "hole_radius"};
+  return names;
+}
+
+inline RefinementOptions refinement_options() {
+  RefinementOptions o;
+  o.circle_center_x = "hole_center_x";
+  o.circle_center_y = "hole_center_y";
+  o.circle_radius = "hole_radius";
+  return o;
+}
+
+/// The simulator's default noise (0.05 mm, 0.05 deg), as the noise model.
+inline PoseNoise default_noise() { return PoseNoise{0.05e-3, 0.05 * sim::kDeg, 0}; }
+
+struct RefinedRun {
+  sim::SimResult sim;
+  EstimationResult two_pass;
+  RefinementResult refined;
+};
+
+inline RefinedRun refined_run(const sim::SimConfig& config, const PoseNoise& noise) {
+  RefinedRun run{sim::simulate(config), {}, {}};
+  run.two_pass = estimate_labelled({run.sim.trajectory}, labelled_options());
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(run.sim.trajectory)};
+  run.refined = refine(tangent_states(), poses, run.two_pass, noise, refinement_options());
+  return run;
+}
+
+}  // namespace contactid::test

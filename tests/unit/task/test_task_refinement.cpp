@@ -1,0 +1,180 @@
+// The `estimation.refinement:` block: its defaults, its values read, every bad
+// key or value reported at its line, and the RefinementOptions made from it.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <ostream>
+
+#include "contactid/estimate/task_options.hpp"
+#include "task_test_util.hpp"
+
+namespace contactid {
+namespace {
+
+using test::example_text;
+using test::line_with;
+using test::parse_failure;
+using test::replaced;
+
+// The example's block as written in examples/peg_in_hole/task.yaml.
+constexpr const char* kEnabled = "    enabled: true";
+constexpr const char* kHuber = "    huber_scale: 3.0";
+constexpr const char* kIterations = "    max_iterations: 100";
+
+/// The example without its refinement block (the defaults apply).
+std::string without_refinement_block() {
+  const std::string text = example_text();
+  const std::size_t at = text.find("  refinement:");
+  EXPECT_NE(at, std::string::npos) << "the example has no refinement block";
+  return text.substr(0, at);
+}
+
+TEST(TaskRefinement, DefaultsWhenTheBlockIsAbsent) {
+  const TaskConfig c = parse_task_config(without_refinement_block(), "x.yaml");
+  EXPECT_TRUE(c.estimation.refinement.enabled);
+  EXPECT_EQ(c.estimation.refinement.huber_scale, 3.0);
+  EXPECT_EQ(c.estimation.refinement.max_iterations, 100);
+}
+
+TEST(TaskRefinement, AnEmptyBlockKeepsTheDefaults) {
+  const TaskConfig c = parse_task_config(without_refinement_block() + "  refinement:\n", "x.yaml");
+  EXPECT_TRUE(c.estimation.refinement.enabled);
+  EXPECT_EQ(c.estimation.refinement.huber_scale, 3.0);
+  EXPECT_EQ(c.estimation.refinement.max_iterations, 100);
+}
+
+TEST(TaskRefinement, ValuesAreReadWithTheirLines) {
+  std::string text = replaced(example_text(), kEnabled, "    enabled: false");
+  text = replaced(text, kHuber, "    huber_scale: 0");
+  text = replaced(text, kIterations, "    max_iterations: 1");
+  const TaskConfig c = parse_task_config(text, "x.yaml");
+  EXPECT_FALSE(c.estimation.refinement.enabled);
+  EXPECT_EQ(c.estimation.refinement.huber_scale, 0.0);  // boundary: plain least squares
+  EXPECT_EQ(c.estimation.refinement.max_iterations, 1);
+  EXPECT_EQ(c.line_of("estimation.refinement"), line_with(text, "  refinement:"));
+  EXPECT_EQ(c.line_of("estimation.refinement.huber_scale"), line_with(text, "huber_scale: 0"));
+}
+
+TEST(TaskRefinement, YamlSpellingsOfTrueAndFalseAreAccepted) {
+  for (const auto& [spelling, expected] :
+       {std::pair{"True", true}, std::pair{"FALSE", false}, std::pair{"false", false}}) {
+    const TaskConfig c = parse_task_config(
+        replaced(example_text(), kEnabled, std::string("    enabled: ") + spelling), "x.yaml");
+    EXPECT_EQ(c.estimation.refinement.enabled, expected) << spelling;
+  }
+}
+
+struct BadValue {
+  const char* original;  // a line of the example's refinement block
+  const char* changed;   // the same line made bad
+  const char* reason;    // what the message must say, after "file:line: "
+};
+
+// The test's name in ctest: the changed line, not the struct's bytes (its
+// pointers differ from run to run).
+void PrintTo(const BadValue& c, std::ostream* out) { *out << c.changed; }
+
+class TaskRefinementBadValue : public testing::TestWithParam<BadValue> {};
+
+TEST_P(TaskRefinementBadValue, IsReportedAtItsLine) {
+  const BadValue& c = GetParam();
+  const std::string text = replaced(example_text(), c.original, c.changed);
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, c.changed), c.reason);
+  EXPECT_EQ(test::problem_count(f->what), 1u) << f->what;
+  EXPECT_EQ(f->line, line_with(text, c.changed));
+  EXPECT_EQ(f->file, test::kSource);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, TaskRefinementBadValue,
+    testing::Values(
+        BadValue{kEnabled, "    enabled: yes",
+                 "estimation.refinement.enabled: expected true or false, got 'yes'"},
+        BadValue{kEnabled, "    enabled: 1",
+                 "estimation.refinement.enabled: expected true or false, got '1'"},
+        BadValue{kEnabled, "    enabled: [true]",
+                 "estimation.refinement.enabled: expected true or false, got a list"},
+        BadValue{kHuber, "    huber_scale: -0.5",
+                 "estimation.refinement.huber_scale: must be at least 0 (0: plain least "
+                 "squares) (got -0.5)"},
+        BadValue{kHuber, "    huber_scale: .nan",
+                 "estimation.refinement.huber_scale: expected a finite number"},
+        BadValue{kHuber, "    huber_scale: wide",
+                 "estimation.refinement.huber_scale: expected a finite number, got 'wide'"},
+        BadValue{kIterations, "    max_iterations: 0",
+                 "estimation.refinement.max_iterations: must be at least 1 (got 0)"},
+        BadValue{kIterations, "    max_iterations: 2.5",
+                 "estimation.refinement.max_iterations: expected an integer, got '2.5'"},
+        BadValue{kIterations, "    max_iterations: 3000000000",
+                 "estimation.refinement.max_iterations: must be at most 2147483647"},
+        BadValue{kIterations, "    max_iteration: 100",
+                 "estimation.refinement.max_iteration: unknown key 'max_iteration'; did you mean "
+                 "'max_iterations'? (allowed: enabled, huber_scale, max_iterations)"},
+        BadValue{kIterations, "    solver: dense",
+                 "estimation.refinement.solver: unknown key 'solver'"}),
+    [](const testing::TestParamInfo<BadValue>& info) {
+      return "case" + std::to_string(info.index);
+    });
+
+TEST(TaskRefinement, ABlockThatIsNotAMapping) {
+  const std::string text = without_refinement_block() + "  refinement: on\n";
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, "refinement: on"),
+                 "estimation.refinement: expected a mapping, got 'on'");
+}
+
+TEST(TaskRefinement, EveryBadValueOfTheBlockIsReportedInOnePass) {
+  std::string text = replaced(example_text(), kEnabled, "    enabled: maybe");
+  text = replaced(text, kHuber, "    huber_scale: -1");
+  const auto f = parse_failure(text);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(test::problem_count(f->what), 2u) << f->what;
+  EXPECT_PROBLEM(f, line_with(text, "enabled: maybe"), "estimation.refinement.enabled");
+  EXPECT_PROBLEM(f, line_with(text, "huber_scale: -1"), "estimation.refinement.huber_scale");
+}
+
+TEST(TaskRefinementOptions, AreMadeFromTheTask) {
+  std::string text = replaced(example_text(), kHuber, "    huber_scale: 1.5");
+  text = replaced(text, kIterations, "    max_iterations: 7");
+  text = replaced(text, "max_std: 1.0", "max_std: 0.25");
+  const RefinementOptions o = refinement_options(parse_task_config(text, "x.yaml"));
+  EXPECT_EQ(o.huber_scale, 1.5);
+  EXPECT_EQ(o.max_iterations, 7);
+  EXPECT_EQ(o.max_std, 0.25);
+  EXPECT_EQ(o.point_label, "rim");
+  EXPECT_EQ(o.circle_center_x, "hole_center_x");
+  EXPECT_EQ(o.circle_center_y, "hole_center_y");
+  EXPECT_EQ(o.circle_radius, "hole_radius");
+  // Bounds as the parameters declare them; none for a parameter without.
+  ASSERT_EQ(o.bounds.count("peg_length"), 1u);
+  EXPECT_EQ(o.bounds.at("peg_length"), std::make_pair(0.0, 1.0));
+  EXPECT_EQ(o.bounds.at("hole_radius"), std::make_pair(0.0, 0.1));
+  EXPECT_EQ(o.bounds.count("surface_height"), 0u);
+  // The same bounds the two-pass estimate is held to.
+  EXPECT_EQ(o.bounds, estimation_options(parse_task_config(text, "x.yaml")).bounds);
+}
+
+TEST(TaskRefinementOptions, AnOpenBoundIsInfinite) {
+  const std::string text =
+      replaced(example_text(), "peg_length:     {min: 0.0, max: 1.0}", "peg_length: {min: 0.0}");
+  const RefinementOptions o = refinement_options(parse_task_config(text, "x.yaml"));
+  EXPECT_EQ(o.bounds.at("peg_length").first, 0.0);
+  EXPECT_EQ(o.bounds.at("peg_length").second, std::numeric_limits<double>::infinity());
+}
+
+TEST(TaskRefinementOptions, WithoutACircleFitNoCircleIsNamed) {
+  std::string text = example_text();
+  const std::size_t from = text.find("  circle_fit:");
+  const std::size_t to = text.find("  refinement:");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  text.erase(from, to - from);
+  const RefinementOptions o = refinement_options(parse_task_config(text, "x.yaml"));
+  EXPECT_TRUE(o.circle_center_x.empty());
+  EXPECT_TRUE(o.circle_center_y.empty());
+  EXPECT_TRUE(o.circle_radius.empty());
+}
+
+}  // namespace
+}  // namespace contactid
