@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "contactid/segment/state_rows.hpp"
+#include "neighbour_pose.hpp"
 #include "refine_problem.hpp"
 
 namespace contactid::refinement {
@@ -149,17 +150,23 @@ Problem build_problem(const std::vector<StateModel>& states,
       for (std::size_t i = seg.first; i <= seg.last && i < input.size(); ++i) {
         PoseSensitiveRows rows = pose_sensitive_rows(state, input[i]);
         if (!rows.valid) continue;
+        const PoseMatrix weight_pose = neighbour_pose(input, i);
+        PoseSensitiveRows at_weight_pose = pose_sensitive_rows(state, weight_pose);
+        const RowNoiseShift shift =
+            orientation_noise_shift(state, weight_pose, noise.orientation_std);
+        if (!at_weight_pose.valid || !shift.valid || at_weight_pose.rows.rows() != rows.rows.rows())
+          continue;
         if (rows.rows.rows() > refinement::kMaxSampleRows)
           throw std::invalid_argument(
               "refine: state " + state.name + " gives " + std::to_string(rows.rows.rows()) +
               " rows per sample; at most " + std::to_string(refinement::kMaxSampleRows) +
               " are supported");
         SampleRows sample;
-        sample.A = std::move(rows.rows.A);
-        sample.b = std::move(rows.rows.b);
+        sample.A = rows.rows.A - shift.A;
+        sample.b = rows.rows.b - shift.b;
         for (std::size_t k = 0; k < 6; ++k) {
-          sample.dA[k] = stds[k] * rows.dA[k];
-          sample.db[k] = stds[k] * rows.db[k];
+          sample.dA[k] = stds[k] * at_weight_pose.dA[k];
+          sample.db[k] = stds[k] * at_weight_pose.db[k];
         }
         sample.y = y;
         problem.samples.push_back(std::move(sample));

@@ -9,6 +9,9 @@ namespace {
 // to stay far above rounding of values of order 1.
 constexpr double kPositionStep = 1e-7;  // m
 constexpr double kRotationStep = 1e-7;  // rad
+// Second differences lose digits as 1/h^2: 1e-4 rad keeps rounding near 1e-8
+// relative while the fourth-order term stays near 1e-9.
+constexpr double kCurvatureStep = 1e-4;  // rad
 
 LinearSystem rows_at(const StateModel& state, const PoseMatrix& pose) {
   const SegmentPoses one{std::span<const PoseMatrix>(&pose, 1), 0};
@@ -55,6 +58,25 @@ PoseSensitiveRows pose_sensitive_rows(const StateModel& state, const PoseMatrix&
     if (moved.rows() != out.rows.rows()) return out;
     out.dA[static_cast<std::size_t>(k)] = (moved.A - out.rows.A) / step;
     out.db[static_cast<std::size_t>(k)] = (moved.b - out.rows.b) / step;
+  }
+  out.valid = true;
+  return out;
+}
+
+RowNoiseShift orientation_noise_shift(const StateModel& state, const PoseMatrix& pose,
+                                      double orientation_std) {
+  RowNoiseShift out;
+  const LinearSystem base = rows_at(state, pose);
+  if (base.rows() == 0) return out;
+  out.A = Eigen::MatrixXd::Zero(base.rows(), base.cols());
+  out.b = Eigen::VectorXd::Zero(base.rows());
+  const double h = kCurvatureStep, weight = 0.5 * orientation_std * orientation_std / (h * h);
+  for (int axis = 0; axis < 3; ++axis) {
+    const LinearSystem plus = rows_at(state, perturbed(pose, axis, true, h));
+    const LinearSystem minus = rows_at(state, perturbed(pose, axis, true, -h));
+    if (plus.rows() != base.rows() || minus.rows() != base.rows()) return out;
+    out.A += weight * (plus.A - 2.0 * base.A + minus.A);
+    out.b += weight * (plus.b - 2.0 * base.b + minus.b);
   }
   out.valid = true;
   return out;

@@ -19,9 +19,11 @@ sim::SimConfig exact_config(int insertions = 3) {
   return c;
 }
 
-// The noise model only weights the rows: on exact data any scale gives the
-// same solution, and a small one keeps the Huber loss out of the way.
-PoseNoise small_noise() { return PoseNoise{1e-6, 1e-6 * 17.453292519943295, 0}; }
+// On exact data the noise model only weights the rows, in the ratio of its
+// position to its orientation std. Its size matters through the rows' noise
+// shift (a correction of order so^2 for noise that is not there), which at
+// 1.7e-8 rad is ~1e-16 m.
+PoseNoise small_noise() { return PoseNoise{1e-9, 1e-9 * 17.453292519943295, 0}; }
 
 TEST(RefineExact, RecoversEveryParameterFromAStartThatIsOff) {
   const sim::SimResult sim = sim::simulate(exact_config());
@@ -47,7 +49,7 @@ TEST(RefineExact, RecoversEveryParameterFromAStartThatIsOff) {
 TEST(RefineExact, CeresCovarianceEqualsTheCramerRaoBound) {
   // At exact data the residuals vanish, so the terms in which the two differ
   // (the weights' dependence on y, the loss) vanish too.
-  const RefinedRun run = refined_run(exact_config(), default_noise());
+  const RefinedRun run = refined_run(exact_config(), small_noise());
   ASSERT_TRUE(run.refined.identifiable) << run.refined.reason;
   for (const auto& name : peg_parameters()) {
     const RefinedParameter& p = run.refined.parameters.at(name);

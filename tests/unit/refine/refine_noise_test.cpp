@@ -71,19 +71,12 @@ TEST(RefineNoise, OverSeedsItBeatsTheTwoPassAndReachesTheBound) {
     SCOPED_TRACE(name);
     EXPECT_LE(x.refined_rms(), x.two_pass_rms());
     if (kSanitizedBuild) continue;  // a few seeds: no statistics
-    if (name == "peg_radius" || name == "hole_radius") {
-      // Known: both carry a second-order errors-in-variables bias of about
-      // -1.2 bound stds at this noise (-0.36 at 0.3x the noise, as sigma^2),
-      // measured over these 50 seeds; their RMS is 1.6x the bound and their
-      // coverage 78-80% (docs/accuracy.md). Held here so that it cannot grow.
-      EXPECT_LT(x.refined_rms(), 1.8 * x.mean_crlb());
-      EXPECT_GT(x.mean_error(), -1.5);
-      EXPECT_LT(x.mean_error(), 0.0);
-      continue;
-    }
     EXPECT_LE(x.refined_rms(), 1.2 * x.mean_crlb());
-    EXPECT_GE(x.covered, 45);  // 90% of 50
-    EXPECT_LE(x.covered, 50);
+    // Unbiased: the mean error in bound stds within 3 standard errors of 0.
+    EXPECT_LT(std::abs(x.mean_error()), 3.0 / std::sqrt(x.runs));
+    // 95% intervals cover the truth in 90-99% of the seeds.
+    EXPECT_GE(x.covered, 45);
+    EXPECT_LE(x.covered, 49);
   }
 }
 
