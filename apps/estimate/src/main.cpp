@@ -19,6 +19,7 @@
 #include "contactid/io/pose_io.hpp"
 #include "contactid/refine/refinement.hpp"
 #include "contactid/robot/joint_input.hpp"
+#include "contactid/robot/joint_noise.hpp"
 #include "contactid/segment/pose_noise.hpp"
 #include "contactid/task/sample_durations.hpp"
 
@@ -95,8 +96,26 @@ constexpr double kRoundingNoise = 1e-12;
 app::RefinementReport refine_result(const TaskConfig& task, const std::vector<StateModel>& states,
                                     const std::vector<std::vector<PoseMatrix>>& poses,
                                     const EstimationResult& result,
-                                    const std::optional<SegmentationOutcome>& outcome) {
+                                    const std::optional<SegmentationOutcome>& outcome,
+                                    const robot::JointInputs* joint_noise) {
   app::RefinementReport report;
+  if (joint_noise && joint_noise->joint_std && joint_noise->noise) {
+    // Encoder noise through the arm: each sample's own 6 x 6 covariance, not
+    // the isotropic reduction the segmentation uses (it is anisotropic,
+    // changes along the trajectory, and correlates position with orientation).
+    report.noise = joint_noise->noise->isotropic;
+    report.noise_source = "joints";
+    const robot::JointInputs& j = *joint_noise;
+    const auto covariance = [&j](std::size_t input, std::size_t sample) {
+      return robot::pose_covariance(j.chain, j.logs.at(input).sample(sample), *j.joint_std);
+    };
+    try {
+      report.result = refine(states, poses, result, covariance, refinement_options(task));
+    } catch (const std::invalid_argument& e) {
+      report.skipped = e.what();
+    }
+    return report;
+  }
   if (outcome) {
     report.noise = outcome->noise;
     report.noise_source = outcome->noise_estimated ? "estimated" : "task";
@@ -202,16 +221,23 @@ int run(const Options& opt) {
   if (joints) extra["robot"] = robot_json(opt, *joints, noise_from_joints);
   std::optional<app::RefinementReport> refinement;
   if (task.estimation.refinement.enabled) {
-    refinement = refine_result(task, states, poses, result, outcome);
+    refinement = refine_result(task, states, poses, result, outcome,
+                               joints && noise_from_joints ? &*joints : nullptr);
     extra["refinement"] = app::refinement_json(*refinement, result);
     if (!refinement->skipped.empty())
       std::cerr << "note: joint refinement skipped: " << refinement->skipped << '\n';
   }
+  // RESULT.json's `parameters` are the run's answer: the refined values where
+  // the refinement determined them; the two-pass values stay beside them.
+  const EstimationResult reported =
+      refinement ? app::with_refined_parameters(result, *refinement) : result;
+  if (refinement && refinement->result && refinement->result->identifiable)
+    extra["two_pass_parameters"] = app::parameters_json(result.parameters);
   const app::RunInfo info{opt.task, opt.inputs, opt.use_labels ? "labels" : "automatic"};
   {
     std::ofstream out(opt.output);
     if (!out) throw InputError(opt.output, 0, "cannot write the result file");
-    out << app::result_json(result, inputs, info, extra);
+    out << app::result_json(reported, inputs, info, extra);
   }
   if (!opt.segmentation.empty()) {
     std::ofstream out(opt.segmentation);
@@ -225,7 +251,7 @@ int run(const Options& opt) {
   for (const auto& p : task.parameters) order.push_back(p.name);
   std::optional<std::map<std::string, double>> truth;
   if (!opt.truth.empty()) truth = app::read_truth(opt.truth);
-  app::print_summary(std::cout, result, order, truth);
+  app::print_summary(std::cout, reported, order, truth);
   if (refinement)
     app::print_refinement_summary(std::cout, *refinement, result, order, truth);
   else

@@ -55,13 +55,26 @@ json solution_json(const StateEstimate& s) {
 
 }  // namespace
 
+json parameters_json(const std::map<std::string, ParameterEstimate>& parameters) {
+  json params = json::object();
+  for (const auto& [name, p] : parameters)
+    params[name] = {{"value", p.value}, {"std", json_number(p.std)}, {"source", p.source}};
+  return params;
+}
+
+EstimationResult with_refined_parameters(const EstimationResult& two_pass,
+                                         const RefinementReport& report) {
+  EstimationResult out = two_pass;
+  if (!report.result || !report.result->identifiable) return out;
+  for (const auto& [name, p] : report.result->parameters)
+    out.parameters[name] = ParameterEstimate{p.value, p.std, "refinement", 3};
+  return out;
+}
+
 std::string result_json(const EstimationResult& r, const std::vector<Trajectory>& inputs,
                         const RunInfo& info, const json& extra) {
   json j;
-  json params = json::object();
-  for (const auto& [name, p] : r.parameters)
-    params[name] = {{"value", p.value}, {"std", json_number(p.std)}, {"source", p.source}};
-  j["parameters"] = params;
+  j["parameters"] = parameters_json(r.parameters);
 
   json segs = json::array();
   for (const auto& s : r.segments)

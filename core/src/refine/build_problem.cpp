@@ -1,3 +1,5 @@
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -47,6 +49,21 @@ std::optional<std::string> out_of_bounds(const RefinementOptions& options,
   return std::nullopt;
 }
 
+// F with F F^T = the covariance: Cholesky where it is definite, else from the
+// eigen-decomposition (a joint model can leave a pose direction noiseless).
+Eigen::Matrix<double, 6, 6> covariance_factor(const Eigen::Matrix<double, 6, 6>& covariance,
+                                              std::size_t input, std::size_t sample) {
+  if (!covariance.allFinite())
+    throw std::invalid_argument("refine: the pose noise covariance of input " +
+                                std::to_string(input) + " sample " + std::to_string(sample) +
+                                " is not finite");
+  const Eigen::Matrix<double, 6, 6> symmetric = 0.5 * (covariance + covariance.transpose());
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(symmetric);
+  if (llt.info() == Eigen::Success) return llt.matrixL();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(symmetric);
+  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+}
+
 class Builder {
  public:
   Builder(const EstimationResult& start, Problem& problem) : start_(start), problem_(problem) {}
@@ -73,7 +90,7 @@ class Builder {
 
 Problem build_problem(const std::vector<StateModel>& states,
                       const std::vector<std::vector<PoseMatrix>>& poses,
-                      const EstimationResult& start, const PoseNoise& noise,
+                      const EstimationResult& start, const PoseCovarianceAt& noise,
                       const RefinementOptions& options) {
   Problem problem;
   Builder builder(start, problem);
@@ -89,10 +106,7 @@ Problem build_problem(const std::vector<StateModel>& states,
     cy = builder.global(options.circle_center_y, start.circle->center.y());
     radius = builder.global(options.circle_radius, start.circle->radius);
   }
-  const std::array<double, 6> stds{noise.position_std,    noise.position_std,
-                                   noise.position_std,    noise.orientation_std,
-                                   noise.orientation_std, noise.orientation_std};
-
+  bool any_noise = false;
   for (const StateModel& state : states) {
     const StateEstimate* est = estimate_of(start, state.name);
     if (!est || est->segments.empty()) continue;
@@ -152,8 +166,10 @@ Problem build_problem(const std::vector<StateModel>& states,
         if (!rows.valid) continue;
         const PoseMatrix weight_pose = neighbour_pose(input, i);
         PoseSensitiveRows at_weight_pose = pose_sensitive_rows(state, weight_pose);
-        const RowNoiseShift shift =
-            orientation_noise_shift(state, weight_pose, noise.orientation_std);
+        const Eigen::Matrix<double, 6, 6> factor =
+            covariance_factor(noise(seg.input, i), seg.input, i);
+        const RowNoiseShift shift = pose_noise_shift(state, weight_pose, factor);
+        any_noise = any_noise || !factor.isZero(0.0);
         if (!at_weight_pose.valid || !shift.valid || at_weight_pose.rows.rows() != rows.rows.rows())
           continue;
         if (rows.rows.rows() > refinement::kMaxSampleRows)
@@ -164,15 +180,25 @@ Problem build_problem(const std::vector<StateModel>& states,
         SampleRows sample;
         sample.A = rows.rows.A - shift.A;
         sample.b = rows.rows.b - shift.b;
-        for (std::size_t k = 0; k < 6; ++k) {
-          sample.dA[k] = stds[k] * at_weight_pose.dA[k];
-          sample.db[k] = stds[k] * at_weight_pose.db[k];
+        for (std::size_t j = 0; j < 6; ++j) {
+          sample.dA[j] = Eigen::MatrixXd::Zero(sample.A.rows(), sample.A.cols());
+          sample.db[j] = Eigen::VectorXd::Zero(sample.b.size());
+          for (std::size_t k = 0; k < 6; ++k) {
+            const double f = factor(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j));
+            if (f == 0.0) continue;
+            sample.dA[j] += f * at_weight_pose.dA[k];
+            sample.db[j] += f * at_weight_pose.db[k];
+          }
         }
         sample.y = y;
         problem.samples.push_back(std::move(sample));
       }
     }
   }
+  if (!problem.samples.empty() && !any_noise)
+    throw std::invalid_argument(
+        "refine: the pose noise covariance is zero at every sample; the residuals cannot be "
+        "weighted");
   if (problem.states.empty()) problem.notes.push_back("no state with segments to refine");
   return problem;
 }

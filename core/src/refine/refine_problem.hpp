@@ -26,9 +26,9 @@ struct YEntry {
 /// residual's whitening works on the stack up to this.
 inline constexpr Eigen::Index kMaxSampleRows = 8;
 
-/// One sample's rows. dA[k], db[k] are already multiplied by the noise std
-/// of pose axis k, so the residual's covariance is sum_k d_k d_k^T with
-/// d_k = db[k] - dA[k] y.
+/// One sample's rows. dA[k], db[k] are the derivatives along column k of a
+/// factor F of the pose noise's covariance (F F^T), so the residual's
+/// covariance is sum_k d_k d_k^T with d_k = db[k] - dA[k] y.
 struct SampleRows {
   Eigen::MatrixXd A;
   Eigen::VectorXd b;
@@ -54,7 +54,7 @@ struct Problem {
 /// Builds the problem; an empty `samples` means nothing to refine (notes say why).
 Problem build_problem(const std::vector<StateModel>& states,
                       const std::vector<std::vector<PoseMatrix>>& poses,
-                      const EstimationResult& start, const PoseNoise& noise,
+                      const EstimationResult& start, const PoseCovarianceAt& noise,
                       const RefinementOptions& options);
 
 /// y of a sample from block values, and dy/d(blocks) as (column of A, block, value).

@@ -126,7 +126,7 @@ std::string not_identifiable(const refinement::Information& info,
 // parameters then keep their two-pass values, and the notes say why.
 RefinementResult without_circle(const std::vector<StateModel>& states,
                                 const std::vector<std::vector<PoseMatrix>>& poses,
-                                const EstimationResult& start, const PoseNoise& noise,
+                                const EstimationResult& start, const PoseCovarianceAt& noise,
                                 RefinementOptions options, const std::string& why) {
   options.circle_center_x.clear();
   options.circle_center_y.clear();
@@ -148,6 +148,19 @@ RefinementResult refine(const std::vector<StateModel>& states,
   if (!(noise.position_std > 0.0) && !(noise.orientation_std > 0.0))
     throw std::invalid_argument(
         "refine: the pose noise model is zero; the residuals cannot be weighted");
+  Eigen::Matrix<double, 6, 1> variances;
+  variances.head<3>().setConstant(noise.position_std * noise.position_std);
+  variances.tail<3>().setConstant(noise.orientation_std * noise.orientation_std);
+  const Eigen::Matrix<double, 6, 6> covariance = variances.asDiagonal();
+  return refine(
+      states, poses, start, [&covariance](std::size_t, std::size_t) { return covariance; },
+      options);
+}
+
+RefinementResult refine(const std::vector<StateModel>& states,
+                        const std::vector<std::vector<PoseMatrix>>& poses,
+                        const EstimationResult& start, const PoseCovarianceAt& noise,
+                        const RefinementOptions& options) {
   RefinementResult result;
   Problem problem = refinement::build_problem(states, poses, start, noise, options);
   result.notes = problem.notes;
@@ -200,9 +213,9 @@ RefinementResult refine(const std::vector<StateModel>& states,
                                   ? ceres::SPARSE_NORMAL_CHOLESKY
                                   : ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = 1e-14;
+  solver.function_tolerance = 1e-16;
   solver.gradient_tolerance = 1e-16;
-  solver.parameter_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-16;
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &cp, &summary);

@@ -30,6 +30,20 @@ PoseMatrix perturbed(const PoseMatrix& pose, int axis, bool rotate, double step)
   return out;
 }
 
+// The pose moved by delta: position + delta[0..2], rotation exp(delta[3..5]) R
+// (world frame), the parametrisation of pose_sensitive_rows.
+PoseMatrix moved_along(const PoseMatrix& pose, const Eigen::Matrix<double, 6, 1>& delta) {
+  PoseMatrix out = pose;
+  for (std::size_t a = 0; a < 3; ++a) out.position[a] += delta(static_cast<Eigen::Index>(a));
+  const Eigen::Vector3d w = delta.tail<3>();
+  const double angle = w.norm();
+  if (angle > 0.0) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * pose.R();
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.rotation.data()) = R;
+  }
+  return out;
+}
+
 }  // namespace
 
 StateRows state_rows(const StateModel& state, std::span<const PoseMatrix> poses) {
@@ -63,18 +77,22 @@ PoseSensitiveRows pose_sensitive_rows(const StateModel& state, const PoseMatrix&
   return out;
 }
 
-RowNoiseShift orientation_noise_shift(const StateModel& state, const PoseMatrix& pose,
-                                      double orientation_std) {
+RowNoiseShift pose_noise_shift(const StateModel& state, const PoseMatrix& pose,
+                               const Eigen::Matrix<double, 6, 6>& factor) {
   RowNoiseShift out;
   const LinearSystem base = rows_at(state, pose);
   if (base.rows() == 0) return out;
   out.A = Eigen::MatrixXd::Zero(base.rows(), base.cols());
   out.b = Eigen::VectorXd::Zero(base.rows());
-  const double h = kCurvatureStep, weight = 0.5 * orientation_std * orientation_std / (h * h);
-  for (int axis = 0; axis < 3; ++axis) {
-    const LinearSystem plus = rows_at(state, perturbed(pose, axis, true, h));
-    const LinearSystem minus = rows_at(state, perturbed(pose, axis, true, -h));
+  for (int j = 0; j < 6; ++j) {
+    const double length = factor.col(j).norm();
+    if (!(length > 0.0)) continue;
+    // A unit step along the direction, scaled back by its length squared.
+    const Eigen::Matrix<double, 6, 1> step = kCurvatureStep * factor.col(j) / length;
+    const LinearSystem plus = rows_at(state, moved_along(pose, step));
+    const LinearSystem minus = rows_at(state, moved_along(pose, -step));
     if (plus.rows() != base.rows() || minus.rows() != base.rows()) return out;
+    const double weight = 0.5 * length * length / (kCurvatureStep * kCurvatureStep);
     out.A += weight * (plus.A - 2.0 * base.A + minus.A);
     out.b += weight * (plus.b - 2.0 * base.b + minus.b);
   }

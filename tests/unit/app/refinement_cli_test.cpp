@@ -123,16 +123,21 @@ TEST(RefinementCli, ExampleRefinesEveryParameterWithinItsStdOfTheTruth) {
     ASSERT_GT(crlb, 0.0);
     EXPECT_LE(std::abs(value - truth[name].get<double>()), 4.0 * std)
         << "refined " << value << " +- " << std << ", truth " << truth[name];
-    // It starts where the two-pass estimate ended.
-    EXPECT_EQ(p["start"].get<double>(), j["parameters"][name]["value"].get<double>());
-    EXPECT_NEAR(p["two_pass_std_over_crlb"].get<double>(),
-                j["parameters"][name]["std"].get<double>() / crlb, 1e-9);
+    // It starts where the two-pass estimate ended, which RESULT.json keeps
+    // beside the answer; the answer (`parameters`) is the refined value.
+    const json& two_pass = j["two_pass_parameters"][name];
+    EXPECT_EQ(p["start"].get<double>(), two_pass["value"].get<double>());
+    EXPECT_NEAR(p["two_pass_std_over_crlb"].get<double>(), two_pass["std"].get<double>() / crlb,
+                1e-9);
+    EXPECT_EQ(j["parameters"][name]["value"].get<double>(), value);
+    EXPECT_EQ(j["parameters"][name]["std"].get<double>(), std);
+    EXPECT_EQ(j["parameters"][name]["source"], "refinement");
   }
   // The lengths the two-pass estimate gets from one state each are the ones
   // the joint problem tightens most.
   for (const char* name : {"peg_length", "surface_height"})
     EXPECT_LT(r["parameters"][name]["std"].get<double>(),
-              j["parameters"][name]["std"].get<double>())
+              j["two_pass_parameters"][name]["std"].get<double>())
         << name;
   EXPECT_GT(r["samples"].get<std::size_t>(), 0u);
   EXPECT_GT(r["residuals"].get<std::size_t>(), r["unknowns"].get<std::size_t>());
@@ -209,7 +214,9 @@ TEST(RefinementCli, DisabledWritesNoRefinementBlock) {
   ASSERT_EQ(r.code, 0) << r.out;
   const json j = read_json(tmp("R.json"));
   EXPECT_FALSE(j.contains("refinement")) << j["refinement"].dump(2);
+  EXPECT_FALSE(j.contains("two_pass_parameters"));
   EXPECT_TRUE(j["parameters"].contains("peg_length"));
+  EXPECT_NE(j["parameters"]["peg_length"]["source"], "refinement");
   EXPECT_NE(r.out.find("joint refinement: off (estimation.refinement.enabled: false)"),
             std::string::npos)
       << r.out;
@@ -290,6 +297,7 @@ TEST(RefinementCli, ExactDataWithoutANoiseBlockSkipsTheRefinement) {
       << ref.dump(2);
   EXPECT_FALSE(ref.contains("parameters"));
   EXPECT_FALSE(j["parameters"].empty());
+  EXPECT_FALSE(j.contains("two_pass_parameters"));
   EXPECT_NE(r.out.find("joint refinement: skipped: the pose noise is zero"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("note: joint refinement skipped"), std::string::npos) << r.out;

@@ -92,10 +92,15 @@ struct Estimate {
   double value;
   double std;
 };
-inline std::map<std::string, Estimate> read_estimates(const fs::path& result) {
+/// RESULT.json's `parameters` (the run's answer: refined where refined), or
+/// its `two_pass_parameters` when `two_pass` and present.
+inline std::map<std::string, Estimate> read_estimates(const fs::path& result,
+                                                      bool two_pass = false) {
   const auto json = nlohmann::json::parse(read_text(result));
   std::map<std::string, Estimate> out;
-  for (const auto& [name, p] : json.at("parameters").items())
+  const char* key =
+      two_pass && json.contains("two_pass_parameters") ? "two_pass_parameters" : "parameters";
+  for (const auto& [name, p] : json.at(key).items())
     out[name] = Estimate{p.at("value").get<double>(), p.at("std").get<double>()};
   return out;
 }

@@ -118,8 +118,17 @@ TEST(ToleratedInput, NearUnitQuaternionsAreNormalised) {
   const Outcome scaled = estimate(folder, "scaled", log, true);
   ASSERT_EQ(scaled.run.code, 0) << scaled.run.output;
   ASSERT_EQ(reference.estimates.size(), scaled.estimates.size());
+  // The refined answer is an iterative solution: rounding-level changes of
+  // the input move it by up to ~1e-5 std (measured 9e-6 with the noise
+  // estimated from the data, 3e-7 with it fixed); the two-pass estimate, a
+  // closed form, by less than 1e-6 std.
   for (const auto& [name, e] : reference.estimates)
-    EXPECT_NEAR(scaled.estimates.at(name).value, e.value, 1e-6 * e.std) << name;
+    EXPECT_NEAR(scaled.estimates.at(name).value, e.value, 1e-4 * e.std) << name;
+  const auto two_pass = read_estimates(folder / "clean.json", true);
+  const auto scaled_two_pass = read_estimates(folder / "scaled.json", true);
+  ASSERT_EQ(two_pass.size(), scaled_two_pass.size());
+  for (const auto& [name, e] : two_pass)
+    EXPECT_NEAR(scaled_two_pass.at(name).value, e.value, 1e-6 * e.std) << name;
 }
 
 // Largest |shift| of an estimate from the clean log's, in the clean std.

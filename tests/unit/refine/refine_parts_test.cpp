@@ -60,25 +60,30 @@ TEST(NeighbourPose, SkipsExcludedSamplesAndUsesOneSideAtTheEnds) {
   EXPECT_LT((refinement::neighbour_pose(clean, 2).p() - clean[2].p()).norm(), 1e-11);
 }
 
-// Antithetic pairs (+w, -w) cancel the first-order term exactly, so the Monte
+// Antithetic pairs (+delta, -delta) cancel the first-order term exactly, so the Monte
 // Carlo error of the mean shift is of the order of the shift over sqrt(pairs).
-void expect_shift_matches_monte_carlo(const StateModel& state, const PoseMatrix& pose) {
+// The noise is F z, z standard normal (6: position, then world-frame
+// rotation vector).
+void expect_shift_matches_monte_carlo(const StateModel& state, const PoseMatrix& pose,
+                                      const Eigen::Matrix<double, 6, 6>& F) {
   SCOPED_TRACE(state.name);
-  constexpr double kStd = 0.003;  // rad: well inside the second-order regime
   constexpr int kPairs = 20000;
-  const RowNoiseShift shift = orientation_noise_shift(state, pose, kStd);
+  const RowNoiseShift shift = pose_noise_shift(state, pose, F);
   ASSERT_TRUE(shift.valid);
   const StateRows base = state_rows(state, std::span<const PoseMatrix>(&pose, 1));
   Eigen::MatrixXd mean_A = Eigen::MatrixXd::Zero(base.A.rows(), base.A.cols());
   Eigen::VectorXd mean_b = Eigen::VectorXd::Zero(base.b.size());
   std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal(0.0, kStd);
+  std::normal_distribution<double> normal(0.0, 1.0);
   for (int k = 0; k < kPairs; ++k) {
-    const Eigen::Vector3d w(normal(rng), normal(rng), normal(rng));
+    Eigen::Matrix<double, 6, 1> z;
+    for (int a = 0; a < 6; ++a) z(a) = normal(rng);
+    const Eigen::Matrix<double, 6, 1> delta = F * z;
+    const Eigen::Vector3d w = delta.tail<3>();
     for (double sign : {1.0, -1.0}) {
       const Eigen::Matrix3d R =
           Eigen::AngleAxisd(w.norm(), sign * w.normalized()).toRotationMatrix() * pose.R();
-      const PoseMatrix moved = pose_at(pose.t, R, pose.p());
+      const PoseMatrix moved = pose_at(pose.t, R, pose.p() + sign * delta.head<3>());
       const StateRows rows = state_rows(state, std::span<const PoseMatrix>(&moved, 1));
       ASSERT_EQ(rows.A.rows(), base.A.rows());
       mean_A += rows.A - base.A;
@@ -92,7 +97,7 @@ void expect_shift_matches_monte_carlo(const StateModel& state, const PoseMatrix&
   EXPECT_LT((mean_A - shift.A).norm() + (mean_b - shift.b).norm(), 0.03 * scale);
 }
 
-TEST(OrientationNoiseShift, IsTheMonteCarloMeanOfTheRowsUnderTheNoise) {
+TEST(PoseNoiseShift, IsTheMonteCarloMeanOfTheRowsUnderTheNoise) {
   // A peg tilted 3 deg (the end of an uprighting), where the lowest rim
   // point turns fastest with the orientation.
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
@@ -100,9 +105,23 @@ TEST(OrientationNoiseShift, IsTheMonteCarloMeanOfTheRowsUnderTheNoise) {
                              Eigen::AngleAxisd(3.141592653589793, Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix();
   const PoseMatrix pose = pose_at(0.0, R, Eigen::Vector3d(0.3, 0.05, 0.15));
-  expect_shift_matches_monte_carlo(c1_tangent(), pose);
-  expect_shift_matches_monte_carlo(c2_tangent(), pose);
-  expect_shift_matches_monte_carlo(c23_tangent(), pose);
+  // Isotropic and independent: 0.5 mm, 0.003 rad, well inside the
+  // second-order regime.
+  Eigen::Matrix<double, 6, 1> stds;
+  stds << 5e-4, 5e-4, 5e-4, 3e-3, 3e-3, 3e-3;
+  const Eigen::Matrix<double, 6, 6> isotropic = stds.asDiagonal();
+  // Correlated, as encoder noise through an arm: a random factor of the same size.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Matrix<double, 6, 6> correlated;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) correlated(i, j) = stds(i) * normal(rng) / std::sqrt(6.0);
+  for (const Eigen::Matrix<double, 6, 6>* F :
+       {&isotropic, static_cast<const Eigen::Matrix<double, 6, 6>*>(&correlated)}) {
+    expect_shift_matches_monte_carlo(c1_tangent(), pose, *F);
+    expect_shift_matches_monte_carlo(c2_tangent(), pose, *F);
+    expect_shift_matches_monte_carlo(c23_tangent(), pose, *F);
+  }
 }
 
 }  // namespace

@@ -149,7 +149,9 @@ TEST(SdkPlugin, EstimateWithItRecoversThePegWithinThreeStd) {
   for (const auto& state : result["states"])
     if (state["state"] == "c1") c1_identifiable = state["first_pass"]["identifiable"].get<bool>();
   EXPECT_TRUE(c1_identifiable);
-  EXPECT_EQ(result["parameters"]["peg_length"]["source"], "c1");
+  EXPECT_EQ(result["two_pass_parameters"]["peg_length"]["source"], "c1");
+  // The answer is the joint refinement's, which the plugin gets without more code.
+  EXPECT_EQ(result["parameters"]["peg_length"]["source"], "refinement");
 }
 
 }  // namespace

@@ -141,7 +141,11 @@ TEST(CylinderTask, CornerAloneGivesTheCornerAndTheRadius) {
     EXPECT_NEAR(e.result["parameters"][name]["value"].get<double>(),
                 e.truth["parameters"][name].get<double>(), 1e-9)
         << name;
-    EXPECT_EQ(e.result["parameters"][name]["source"], "corner");
+    EXPECT_EQ(e.result["two_pass_parameters"][name]["source"], "corner");
+    // The radius is derived from the window constants (hypot(u, v)), which
+    // the refinement does not derive again: it stays the two-pass value.
+    EXPECT_EQ(e.result["parameters"][name]["source"],
+              std::string(name) == "cylinder_radius" ? "corner" : "refinement");
   }
 }
 
@@ -153,7 +157,8 @@ TEST(CylinderTask, EdgeAloneGivesTheEdgeAndTheRadius) {
     EXPECT_NEAR(e.result["parameters"][name]["value"].get<double>(),
                 e.truth["parameters"][name].get<double>(), 1e-9)
         << name;
-    EXPECT_EQ(e.result["parameters"][name]["source"], "edge");
+    EXPECT_EQ(e.result["two_pass_parameters"][name]["source"], "edge");
+    EXPECT_EQ(e.result["parameters"][name]["source"], "refinement");
   }
   // An edge along x says nothing about where along x the corner is.
   EXPECT_FALSE(e.result["parameters"].contains("corner_x"));

@@ -311,9 +311,14 @@ TEST(StreamCli, WithAnOfflinePriorThePosteriorPicksTheLabelledState) {
   const json result = json::parse(in);
   for (const char* name : {"peg_radius", "peg_length", "surface_height"})
     EXPECT_TRUE(final_line["parameters"].contains(name)) << name;
+  // The prior the stream holds is each state's own two-pass solution (the
+  // refined values are not per state), so the stream's std is bounded by the
+  // two-pass std, not by the refined one.
+  const json& seeded =
+      result.contains("two_pass_parameters") ? result["two_pass_parameters"] : result["parameters"];
   for (const auto& [name, streamed] : final_line["parameters"].items()) {
-    ASSERT_TRUE(result["parameters"].contains(name)) << name;
-    const json& entry = result["parameters"][name];
+    ASSERT_TRUE(seeded.contains(name)) << name;
+    const json& entry = seeded[name];
     const double prior_std = entry["std"].get<double>();
     EXPECT_LE(streamed["std"].get<double>(), prior_std * (1 + 1e-9)) << name;
     EXPECT_NEAR(streamed["value"].get<double>(), entry["value"].get<double>(), 3 * prior_std)

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -75,11 +76,27 @@ struct RefinementResult {
   std::vector<std::string> notes;
 };
 
+/// The pose noise's covariance at sample `sample` of input `input`: 6 x 6,
+/// position (m) then world-frame rotation vector (rad), the parametrisation
+/// of pose_sensitive_rows (segment/state_rows.hpp). For encoder noise through
+/// an arm it is J diag(sigma^2) J^T (robot/joint_noise.hpp): anisotropic,
+/// varying along the trajectory, position and orientation correlated.
+using PoseCovarianceAt =
+    std::function<Eigen::Matrix<double, 6, 6>(std::size_t input, std::size_t sample)>;
+
 /// Refines `start` (the two-pass result of the same states, poses and
-/// segments). Throws std::invalid_argument when the noise model is zero.
+/// segments) with isotropic pose noise. Throws std::invalid_argument when the
+/// noise model is zero.
 RefinementResult refine(const std::vector<StateModel>& states,
                         const std::vector<std::vector<PoseMatrix>>& poses,
                         const EstimationResult& start, const PoseNoise& noise,
+                        const RefinementOptions& options);
+
+/// The same with a covariance per sample. Throws std::invalid_argument when a
+/// covariance is not finite, or every one is zero.
+RefinementResult refine(const std::vector<StateModel>& states,
+                        const std::vector<std::vector<PoseMatrix>>& poses,
+                        const EstimationResult& start, const PoseCovarianceAt& noise,
                         const RefinementOptions& options);
 
 }  // namespace contactid

@@ -43,20 +43,20 @@ struct PoseSensitiveRows {
 };
 PoseSensitiveRows pose_sensitive_rows(const StateModel& state, const PoseMatrix& pose);
 
-/// The expected shift of the rows under the orientation noise, to second
-/// order: E[b - A y] at a noisy pose = (b - A y) + (shift_b - shift_A y), with
-/// shift = 1/2 so^2 sum_k d^2(rows)/d(w_k)^2 over the world-frame rotation
-/// axes k (central differences; the rows are affine in the position, so
-/// position noise shifts nothing). Subtracting it removes the O(so^2) bias
-/// that the rows' curvature in the orientation (the lowest rim point turns
-/// with the tilt) gives an estimate. `valid` as for pose_sensitive_rows.
+/// The expected shift of the rows under pose noise of covariance F F^T, to
+/// second order: E[b - A y] at a noisy pose = (b - A y) + (shift_b - shift_A y)
+/// with shift = 1/2 sum_j d^2(rows)/dt^2 along the pose direction F e_j
+/// (columns of F: position in m, then world-frame rotation vector in rad, as
+/// pose_sensitive_rows; central differences). Subtracting it removes the
+/// O(noise^2) bias that the rows' curvature in the pose (the lowest rim point
+/// turns with the tilt) gives an estimate. `valid` as for pose_sensitive_rows.
 struct RowNoiseShift {
   bool valid = false;
   Eigen::MatrixXd A;
   Eigen::VectorXd b;
 };
-RowNoiseShift orientation_noise_shift(const StateModel& state, const PoseMatrix& pose,
-                                      double orientation_std);
+RowNoiseShift pose_noise_shift(const StateModel& state, const PoseMatrix& pose,
+                               const Eigen::Matrix<double, 6, 6>& factor);
 
 /// Covariance of the residual rows b - A y of `state` at `pose`, to first
 /// order in the pose noise: J diag(sp^2 I3, so^2 I3) J^T with J the

@@ -54,8 +54,21 @@ struct RefinementReport {
   std::optional<RefinementResult> result;  ///< empty when skipped
   std::string skipped;                     ///< why it did not run; empty when it ran
   PoseNoise noise;                         ///< the noise model it weighted the residuals with
-  std::string noise_source;                ///< "task", "estimated" or "segmentation"
+  /// "task", "estimated", "segmentation", or "joints": the encoder noise
+  /// through the arm, a covariance per sample (`noise` is then its isotropic
+  /// RMS reduction, for the record).
+  std::string noise_source;
 };
+
+/// RESULT.json's "parameters" object: {name: {value, std, source}}.
+nlohmann::json parameters_json(const std::map<std::string, ParameterEstimate>& parameters);
+
+/// The estimate the run reports as its answer: `two_pass` with every
+/// parameter the refinement determined replaced by its refined value and std
+/// (source "refinement", pass 3); `two_pass` itself when the refinement was
+/// skipped or is not identifiable.
+EstimationResult with_refined_parameters(const EstimationResult& two_pass,
+                                         const RefinementReport& report);
 
 /// RESULT.json's "refinement" object: {skipped, identifiable, converged,
 /// reason, ...} as docs/estimation.md lists them; each refined parameter
