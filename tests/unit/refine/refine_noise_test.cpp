@@ -95,5 +95,29 @@ TEST(RefineNoise, LittleRockingInC1StillPinsHeightAndLength) {
   }
 }
 
+TEST(RefineNoise, APegSpinningAboutItsAxisInC2AndC23IsRefinedAsWell) {
+  // 10 deg/s about the peg's own axis through c2 and c23: the tangency
+  // variants' contact points are the lowest and highest rim points whatever
+  // the spin, so nothing changes for them. Measured over these 50 seeds:
+  // RMS / CRLB 0.97, 1.02, 1.03, 1.20, 0.95, 0.97; coverage 47, 46, 46, 44,
+  // 47, 47 (hole_center_x one seed short of the 90% bar, within the seeds'
+  // chance; docs/accuracy.md).
+  const int seeds = for_this_build(50, 2);
+  sim::SimConfig config = default_insertions();
+  config.spin_rate = 10.0 * sim::kDeg;
+  double chi2_sum = 0.0;
+  const auto t = tally_seeds(seeds, config, chi2_sum);
+  ASSERT_EQ(t.size(), peg_parameters().size());
+  EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
+  for (const auto& [name, x] : t) {
+    SCOPED_TRACE(name);
+    EXPECT_LE(x.refined_rms(), x.two_pass_rms());
+    if (kSanitizedBuild) continue;
+    EXPECT_LE(x.refined_rms(), 1.25 * x.mean_crlb());
+    EXPECT_LT(std::abs(x.mean_error()), 3.0 / std::sqrt(x.runs));
+    EXPECT_GE(x.covered, 43);
+  }
+}
+
 }  // namespace
 }  // namespace contactid::test
