@@ -60,3 +60,4 @@ estimation:                     # estimates over whole segments, once they are k
     enabled: true               # false: the two-pass estimate only (docs/estimation.md, "Joint refinement")
     huber_scale: 3.0            # noise stds per sample where the Huber loss turns linear; 0: plain least squares
     max_iterations: 100         # Ceres iterations
+    misfit_limit: 4.0           # chi2/dof beyond which the contact models do not fit the data (a warning)

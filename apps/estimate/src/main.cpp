@@ -231,8 +231,15 @@ int run(const Options& opt) {
   // the refinement determined them; the two-pass values stay beside them.
   const EstimationResult reported =
       refinement ? app::with_refined_parameters(result, *refinement) : result;
-  if (refinement && refinement->result && refinement->result->identifiable)
+  if (refinement && refinement->result && refinement->result->identifiable &&
+      refinement->result->fits)
     extra["two_pass_parameters"] = app::parameters_json(result.parameters);
+  if (refinement && refinement->result && !refinement->result->fits)
+    std::cerr << "warning: the estimates do not fit the data: the joint refinement's chi2/dof is "
+              << refinement->result->chi2 / refinement->result->dof << " (limit "
+              << task.estimation.refinement.misfit_limit
+              << ", 1 when the contact models and the noise model hold); the segmentation or "
+                 "the task network is likely wrong (RESULT.json refinement.notes)\n";
   const app::RunInfo info{opt.task, opt.inputs, opt.use_labels ? "labels" : "automatic"};
   {
     std::ofstream out(opt.output);

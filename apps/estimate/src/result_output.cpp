@@ -65,7 +65,7 @@ json parameters_json(const std::map<std::string, ParameterEstimate>& parameters)
 EstimationResult with_refined_parameters(const EstimationResult& two_pass,
                                          const RefinementReport& report) {
   EstimationResult out = two_pass;
-  if (!report.result || !report.result->identifiable) return out;
+  if (!report.result || !report.result->identifiable || !report.result->fits) return out;
   for (const auto& [name, p] : report.result->parameters)
     out.parameters[name] = ParameterEstimate{p.value, p.std, "refinement", 3};
   return out;
@@ -238,6 +238,7 @@ json refinement_json(const RefinementReport& report, const EstimationResult& two
   const RefinementResult& r = *report.result;
   j["identifiable"] = r.identifiable;
   j["converged"] = r.converged;
+  j["fits"] = r.fits;
   j["reason"] = r.reason;
   j["condition_number"] = json_number(r.condition_number);
   j["iterations"] = r.iterations;

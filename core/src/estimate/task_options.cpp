@@ -50,6 +50,7 @@ RefinementOptions refinement_options(const TaskConfig& task) {
     o.circle_radius = fit->radius;
   }
   o.huber_scale = task.estimation.refinement.huber_scale;
+  o.misfit_limit = task.estimation.refinement.misfit_limit;
   o.max_iterations = task.estimation.refinement.max_iterations;
   o.max_std = task.estimation.max_std;
   o.bounds = parameter_bounds(task);

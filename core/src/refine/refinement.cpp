@@ -245,6 +245,15 @@ RefinementResult refine(const std::vector<StateModel>& states,
   }
   result.chi2 = chi_square(problem, values);
   result.dof = static_cast<double>(result.residuals) - static_cast<double>(result.unknowns);
+  if (result.dof > 0 && result.chi2 > options.misfit_limit * result.dof) {
+    result.fits = false;
+    result.notes.push_back(
+        "the contact models do not fit the data: chi2/dof = " +
+        std::to_string(result.chi2 / result.dof) + " (limit " +
+        std::to_string(options.misfit_limit) +
+        "); the segmentation or the task network is likely wrong, and no estimate of this run "
+        "can be trusted");
+  }
   if (result.dof > 0 && result.chi2 > result.dof + 3.0 * std::sqrt(2.0 * result.dof)) {
     result.std_scale = std::sqrt(result.chi2 / result.dof);
     result.notes.push_back("the residuals exceed the noise model (chi2/dof = " +

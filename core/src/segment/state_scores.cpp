@@ -32,6 +32,12 @@ BlockFit fit_block(const Eigen::Ref<const Eigen::MatrixXd>& A,
                    const Eigen::Ref<const Eigen::VectorXd>& b) {
   BlockFit fit;
   const Eigen::Index k = A.cols();
+  if (A.rows() == 0) {
+    // A window of excluded samples only (outliers): nothing determined.
+    fit.x = Eigen::VectorXd::Zero(k);
+    fit.condition = std::numeric_limits<double>::infinity();
+    return fit;
+  }
   if (k == 0) {
     fit.chi2 = b.squaredNorm();
     fit.condition = 1.0;

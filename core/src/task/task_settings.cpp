@@ -69,7 +69,8 @@ void read_circle_fit(Context& ctx, const Entry& section, EstimationSettings& out
 }
 
 void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out) {
-  static const std::vector<std::string> keys = {"enabled", "huber_scale", "max_iterations"};
+  static const std::vector<std::string> keys = {"enabled", "huber_scale", "max_iterations",
+                                                "misfit_limit"};
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
     if (e.key == "enabled") {
       if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.enabled = *b;
@@ -78,6 +79,11 @@ void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out
               ctx, e, [](double x) { return x >= 0.0; },
               "must be at least 0 (0: plain least squares)"))
         out.huber_scale = *v;
+    } else if (e.key == "misfit_limit") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 1.0; },
+              "must be above 1 (chi2/dof is 1 when the noise model holds)"))
+        out.misfit_limit = *v;
     } else if (e.key == "max_iterations") {
       // Ceres counts iterations in an int.
       if (auto n = read_count(ctx, e, 1, "must be at least 1")) {

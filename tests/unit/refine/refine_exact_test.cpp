@@ -91,6 +91,24 @@ TEST(RefineExact, WithoutCircleNamesTheRimPointsStayFree) {
   EXPECT_NEAR(r.parameters.at("peg_radius").value, truth(sim, "peg_radius"), 1e-9);
 }
 
+TEST(RefineFit, ANoiseModelTenTimesTooSmallDoesNotFit) {
+  // chi2/dof ~ 100: the result says the models do not fit, instead of
+  // reporting stds ten times too small.
+  sim::SimConfig c = exact_config();
+  c.position_noise = 0.05e-3;
+  c.orientation_noise = 0.05 * sim::kDeg;
+  const PoseNoise tenth{0.1 * c.position_noise, 0.1 * c.orientation_noise, 0};
+  const RefinedRun run = refined_run(c, tenth);
+  EXPECT_FALSE(run.refined.fits);
+  EXPECT_GT(run.refined.chi2 / run.refined.dof, 50.0);
+  bool noted = false;
+  for (const auto& n : run.refined.notes)
+    noted = noted || n.find("do not fit the data") != std::string::npos;
+  EXPECT_TRUE(noted);
+  // The right noise model fits.
+  EXPECT_TRUE(refined_run(c, default_noise()).refined.fits);
+}
+
 TEST(RefineExact, AZeroNoiseModelIsRefused) {
   const sim::SimResult sim = sim::simulate(exact_config(1));
   const EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <random>
 
 #include "contactid/segment/state_rows.hpp"
@@ -101,6 +102,30 @@ TEST(LikelihoodScores, TrueStateWithTrueParametersScoresNearTheMaximum) {
     EXPECT_NEAR(inside / n_in, expected, 0.25 * rows) << label;
     EXPECT_LT(outside / n_out, 0.0) << label;
   }
+}
+
+TEST(LikelihoodScores, WindowsOfExcludedSamplesOnlyDetermineNothing) {
+  // A burst of outliers longer than the window (the screening excludes a
+  // whole stretch of an exact log at 500 Hz): those windows have no rows.
+  // They once handed an empty factor to the SVD, which read before its
+  // first singular value and crashed now and then.
+  sim::SimConfig c;
+  c.position_noise = 5e-5;
+  c.orientation_noise = 0.05 * sim::kDeg;
+  const auto sim = sim::simulate(c);
+  auto poses = to_matrices(sim.trajectory);
+  const std::size_t first = sim.truth.segments[1].first_index + 20;
+  ASSERT_EQ(sim.truth.segments[1].state, "c1");
+  for (std::size_t i = first; i < first + 100; ++i) poses[i].excluded = true;
+  const PoseNoise noise{c.position_noise, c.orientation_noise, 0};
+  ScoreSettings settings;
+  const StateScores scores = likelihood_scores(test::c1_tangent(), poses, {}, noise, settings);
+  ASSERT_EQ(scores.score.size(), poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) EXPECT_TRUE(std::isfinite(scores.score[i])) << i;
+  // A sample in the middle of the burst: its window holds no row at all.
+  const std::size_t middle = first + 50;
+  EXPECT_FALSE(scores.windows.accepted[middle]);
+  EXPECT_FALSE(std::isfinite(scores.windows.residual_std[middle]));
 }
 
 TEST(PaperScores, ExactDataPassTheAcceptanceInTheirOwnPhase) {

@@ -20,6 +20,7 @@ using test::replaced;
 constexpr const char* kEnabled = "    enabled: true";
 constexpr const char* kHuber = "    huber_scale: 3.0";
 constexpr const char* kIterations = "    max_iterations: 100";
+constexpr const char* kMisfit = "    misfit_limit: 4.0";
 
 /// The example without its refinement block (the defaults apply).
 std::string without_refinement_block() {
@@ -110,7 +111,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "estimation.refinement.max_iterations: must be at most 2147483647"},
         BadValue{kIterations, "    max_iteration: 100",
                  "estimation.refinement.max_iteration: unknown key 'max_iteration'; did you mean "
-                 "'max_iterations'? (allowed: enabled, huber_scale, max_iterations)"},
+                 "'max_iterations'? (allowed: enabled, huber_scale, max_iterations, "
+                 "misfit_limit)"},
+        BadValue{kMisfit, "    misfit_limit: 1.0",
+                 "estimation.refinement.misfit_limit: must be above 1 (chi2/dof is 1 when the "
+                 "noise model holds) (got 1)"},
         BadValue{kIterations, "    solver: dense",
                  "estimation.refinement.solver: unknown key 'solver'"}),
     [](const testing::TestParamInfo<BadValue>& info) {

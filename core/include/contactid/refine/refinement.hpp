@@ -45,6 +45,11 @@ struct RefinementOptions {
   /// give ~270; one insertion from one heading ~3.5e4, with the centre's
   /// coordinate across the approach the weak direction (DESIGN.md section 3).
   double condition_limit = 1e4;
+  /// Beyond this chi2/dof the contact models do not fit the data (a wrong
+  /// segmentation, a wrong task network): the result says so (`fits`), and
+  /// its values are not the run's answer. Up to it, a misfit beyond the
+  /// noise model's 3-sigma range scales the stds instead.
+  double misfit_limit = 4.0;
   /// Plausibility bounds by name (as EstimationOptions::bounds): a state of
   /// the start outside them does not take part.
   std::map<std::string, std::pair<double, double>> bounds;
@@ -60,6 +65,8 @@ struct RefinedParameter {
 struct RefinementResult {
   bool identifiable = false;
   bool converged = false;
+  /// chi2/dof within RefinementOptions::misfit_limit.
+  bool fits = true;
   std::string reason;  ///< why not identifiable or not converged
   /// Column-scaled condition number of the whitened Jacobian of all blocks
   /// (globals, window constants, angles), at the start or, once solved, at

@@ -134,6 +134,7 @@ struct RefinementSettings {
   bool enabled = true;
   double huber_scale = 3.0;  ///< noise stds per sample, >= 0; 0: plain least squares
   int max_iterations = 100;  ///< Ceres iterations, >= 1
+  double misfit_limit = 4.0;  ///< chi2/dof beyond which the models do not fit, > 1
 };
 
 struct EstimationSettings {

@@ -66,7 +66,7 @@ nlohmann::json parameters_json(const std::map<std::string, ParameterEstimate>& p
 /// The estimate the run reports as its answer: `two_pass` with every
 /// parameter the refinement determined replaced by its refined value and std
 /// (source "refinement", pass 3); `two_pass` itself when the refinement was
-/// skipped or is not identifiable.
+/// skipped, is not identifiable, or does not fit the data.
 EstimationResult with_refined_parameters(const EstimationResult& two_pass,
                                          const RefinementReport& report);
 
