@@ -132,8 +132,8 @@ struct CircleFitSpec {
 /// two-pass estimate (contactid/refine/refinement.hpp, docs/estimation.md).
 struct RefinementSettings {
   bool enabled = true;
-  double huber_scale = 3.0;  ///< noise stds per sample, >= 0; 0: plain least squares
-  int max_iterations = 100;  ///< Ceres iterations, >= 1
+  double huber_scale = 3.0;   ///< noise stds per sample, >= 0; 0: plain least squares
+  int max_iterations = 100;   ///< Ceres iterations, >= 1
   double misfit_limit = 4.0;  ///< chi2/dof beyond which the models do not fit, > 1
 };
 
