@@ -73,8 +73,13 @@ void apply_prior(const std::string& path, stream::StreamSetup& setup) {
           own = &st["unknowns"];
     for (const std::string& name : state.global_parameters()) {
       double value = 0.0, std = 0.0;
-      if (!(own && read_entry(*own, name, value, std)) &&
-          !read_entry(result["parameters"], name, value, std))
+      // The joint refinement's value, where it gave one, is the offline run's
+      // best for every state; else the state's own solution, else the answer.
+      const json& answer = result["parameters"];
+      const bool refined = answer.contains(name) && answer[name].is_object() &&
+                           answer[name].value("source", "") == "refinement";
+      if (!(refined && read_entry(answer, name, value, std)) &&
+          !(own && read_entry(*own, name, value, std)) && !read_entry(answer, name, value, std))
         continue;  // not in the prior: fitted per window
       setup.fixed[s].values[name] = value;
       if (std::isfinite(std) && std > 0.0) setup.fixed[s].covariance[name][name] = std * std;

@@ -311,11 +311,9 @@ TEST(StreamCli, WithAnOfflinePriorThePosteriorPicksTheLabelledState) {
   const json result = json::parse(in);
   for (const char* name : {"peg_radius", "peg_length", "surface_height"})
     EXPECT_TRUE(final_line["parameters"].contains(name)) << name;
-  // The prior the stream holds is each state's own two-pass solution (the
-  // refined values are not per state), so the stream's std is bounded by the
-  // two-pass std, not by the refined one.
-  const json& seeded =
-      result.contains("two_pass_parameters") ? result["two_pass_parameters"] : result["parameters"];
+  // The prior the stream holds is the offline answer (the joint refinement's
+  // values): the stream's rows can only tighten it.
+  const json& seeded = result["parameters"];
   for (const auto& [name, streamed] : final_line["parameters"].items()) {
     ASSERT_TRUE(seeded.contains(name)) << name;
     const json& entry = seeded[name];
