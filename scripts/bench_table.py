@@ -14,7 +14,8 @@ TEN_MINUTES_AT_1KHZ = 600_000  # samples
 
 
 # scripts/bench's groups, in the order the table lists them.
-GROUPS = ["engine", "likelihood", "csv", "pipeline_2", "pipeline_10", "pipeline_40"]
+GROUPS = ["engine", "likelihood", "csv", "pipeline_2", "pipeline_10", "pipeline_40", "stream",
+          "refine", "scaling"]
 
 
 def load(folder):
@@ -93,6 +94,18 @@ def main(folder):
                   f"extrapolated so: {power:,.0f} s")
             extrapolated = max(linear, power)
 
+    refine_rows = [(n.split("/")[1], runs[n], runs.get("BM_TwoPass/" + n.split("/")[1]))
+                   for n in runs if n.startswith("BM_Refine/")]
+    if refine_rows:
+        print("\njoint refinement against the two-pass estimate it starts from, CPU time")
+        for insertions, r, t in refine_rows:
+            ratio = seconds(r, "cpu_time") / seconds(t, "cpu_time") if t else math.nan
+            print(f"  {insertions:>3} insertions: refinement {seconds(r, 'cpu_time') * 1e3:8.1f} ms, "
+                  f"{ratio:5.2f}x the two-pass")
+    for n in [n for n in runs if "Scaling" in n]:
+        print(f"  {n}: per-sample cost, long over short log: {runs[n]['long_over_short']:.2f}x "
+              "(1.00 = linear)")
+
     csv = runs.get("BM_ParsePoseCsv", {}).get("bytes_per_second", math.nan) / 1e6
     print("\nissue 5 targets")
     print(f"  >= 1,000,000 samples/s, network at window 30: {inc:,.0f} -> {verdict(inc >= 1e6)}")
@@ -101,8 +114,16 @@ def main(folder):
     print(f"  CSV parsing >= 100 MB/s: {csv:,.1f} MB/s -> {verdict(csv >= 100)}")
     print(f"  whole pipeline, 10-minute 1 kHz log < 2 s: ~{extrapolated:,.0f} s (extrapolated) -> "
           f"{verdict(extrapolated < 2)}")
-    print("  streaming latency p99 <= 20 us, streaming peak RSS < 50 MB: not measured "
-          "(no streaming mode yet)")
+    stream = [runs[n] for n in runs if n.startswith("BM_StreamLatency")]
+    if stream:
+        p99 = max(b["p99_us"] for b in stream)
+        rss = max(b["peak_rss_MB"] for b in stream)
+        print(f"  streaming latency p99 <= 20 us: {p99:,.0f} us (worst of "
+              f"{len(stream)} runs) -> {verdict(p99 <= 20)}")
+        print(f"  streaming peak RSS < 50 MB: {rss:.0f} MB (this process, over "
+              f"{min(b['samples'] for b in stream):,.0f} samples) -> {verdict(rss < 50)}")
+    else:
+        print("  streaming latency p99 <= 20 us, streaming peak RSS < 50 MB: not run")
 
 
 if __name__ == "__main__":
