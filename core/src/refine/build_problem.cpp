@@ -160,6 +160,7 @@ Problem build_problem(const std::vector<StateModel>& states,
         y.push_back({is_y ? YEntry::Kind::rim_y : YEntry::Kind::rim_x, angle_of_point[point],
                      is_y ? cy : cx, radius});
       }
+      problem.segments.push_back({&state, y});
       const auto& input = poses.at(seg.input);
       for (std::size_t i = seg.first; i <= seg.last && i < input.size(); ++i) {
         PoseSensitiveRows rows = pose_sensitive_rows(state, input[i]);
@@ -203,10 +204,10 @@ Problem build_problem(const std::vector<StateModel>& states,
   return problem;
 }
 
-Eigen::VectorXd assemble_y(const SampleRows& s, const std::vector<double>& v) {
-  Eigen::VectorXd y(static_cast<Eigen::Index>(s.y.size()));
-  for (std::size_t j = 0; j < s.y.size(); ++j) {
-    const YEntry& e = s.y[j];
+Eigen::VectorXd assemble_y(const std::vector<YEntry>& entries, const std::vector<double>& v) {
+  Eigen::VectorXd y(static_cast<Eigen::Index>(entries.size()));
+  for (std::size_t j = 0; j < entries.size(); ++j) {
+    const YEntry& e = entries[j];
     const auto jj = static_cast<Eigen::Index>(j);
     switch (e.kind) {
       case YEntry::Kind::direct:
@@ -223,10 +224,10 @@ Eigen::VectorXd assemble_y(const SampleRows& s, const std::vector<double>& v) {
   return y;
 }
 
-std::vector<YPartial> y_partials(const SampleRows& s, const std::vector<double>& v) {
+std::vector<YPartial> y_partials(const std::vector<YEntry>& entries, const std::vector<double>& v) {
   std::vector<YPartial> out;
-  for (std::size_t j = 0; j < s.y.size(); ++j) {
-    const YEntry& e = s.y[j];
+  for (std::size_t j = 0; j < entries.size(); ++j) {
+    const YEntry& e = entries[j];
     const auto jj = static_cast<Eigen::Index>(j);
     if (e.kind == YEntry::Kind::direct) {
       out.push_back({jj, e.block, 1.0});

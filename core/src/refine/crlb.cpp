@@ -26,16 +26,16 @@ Information fisher_information(const Problem& problem, const std::vector<double>
   Information info;
   info.fisher = Eigen::MatrixXd::Zero(nb, nb);
   for (const SampleRows& s : problem.samples) {
-    const Eigen::VectorXd y = assemble_y(s, values);
+    const Eigen::VectorXd y = assemble_y(s.y, values);
     const Eigen::MatrixXd L = residual_factor(s, y);
     // Sparse dy/d(blocks) gathered into the blocks this sample touches.
     std::vector<std::size_t> touched;
-    for (const YPartial& p : y_partials(s, values))
+    for (const YPartial& p : y_partials(s.y, values))
       if (std::find(touched.begin(), touched.end(), p.block) == touched.end())
         touched.push_back(p.block);
     Eigen::MatrixXd M =
         Eigen::MatrixXd::Zero(s.A.cols(), static_cast<Eigen::Index>(touched.size()));
-    for (const YPartial& p : y_partials(s, values)) {
+    for (const YPartial& p : y_partials(s.y, values)) {
       const auto col = std::find(touched.begin(), touched.end(), p.block) - touched.begin();
       M(p.entry, col) += p.value;
     }

@@ -43,9 +43,17 @@ struct Block {
   bool global = false;  ///< a task parameter (reported), not a nuisance
 };
 
+/// One segment of one state: how its unknown vector comes from the blocks
+/// (for the derived quantities of its contacts).
+struct SegmentMap {
+  const StateModel* state = nullptr;
+  std::vector<YEntry> y;
+};
+
 struct Problem {
   std::vector<Block> blocks;
   std::vector<SampleRows> samples;
+  std::vector<SegmentMap> segments;
   std::vector<std::string> states;
   std::vector<std::string> notes;
   bool circle = false;  ///< the labelled points lie on the circle
@@ -57,13 +65,14 @@ Problem build_problem(const std::vector<StateModel>& states,
                       const EstimationResult& start, const PoseCovarianceAt& noise,
                       const RefinementOptions& options);
 
-/// y of a sample from block values, and dy/d(blocks) as (column of A, block, value).
-Eigen::VectorXd assemble_y(const SampleRows& s, const std::vector<double>& values);
+/// y of a sample (or segment) from block values, and dy/d(blocks) as
+/// (entry of y, block, value).
+Eigen::VectorXd assemble_y(const std::vector<YEntry>& y, const std::vector<double>& values);
 struct YPartial {
   Eigen::Index entry;
   std::size_t block;
   double value;
 };
-std::vector<YPartial> y_partials(const SampleRows& s, const std::vector<double>& values);
+std::vector<YPartial> y_partials(const std::vector<YEntry>& y, const std::vector<double>& values);
 
 }  // namespace contactid::refinement

@@ -4,10 +4,13 @@
 
 #include <cmath>
 #include <iomanip>
+#include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "../estimate/derived_rows.hpp"
 #include "crlb.hpp"
 #include "refine_problem.hpp"
 #include "whitened_residual.hpp"
@@ -77,7 +80,7 @@ std::vector<std::size_t> blocks_of(const SampleRows& s) {
 double chi_square(const Problem& problem, const std::vector<double>& values) {
   double sum = 0.0;
   for (const SampleRows& s : problem.samples) {
-    const Eigen::VectorXd y = refinement::assemble_y(s, values);
+    const Eigen::VectorXd y = refinement::assemble_y(s.y, values);
     Eigen::VectorXd r(s.A.rows());
     refinement::whitened_residual(s, y.data(), r.data());
     sum += r.squaredNorm();
@@ -111,6 +114,58 @@ Eigen::MatrixXd ceres_covariance(ceres::Problem& cp, std::vector<double>& values
       C(i, j) = C(j, i) = c;
     }
   return C;
+}
+
+// The contacts' derived quantities (ContactModel::derive, e.g. the radius
+// hypot(u, v) of a fixed-point contact) from the refined values: per segment,
+// with gradients carried through to the blocks, then one generalised mean per
+// name. Their covariance is the Cramér-Rao one (the Ceres covariance of the
+// globals equals it to ~1%, RefineExact/RefineNoise), scaled like the rest.
+void add_derived(const Problem& problem, const std::vector<double>& values,
+                 const Eigen::MatrixXd& crlb, const EstimationResult& start,
+                 const RefinementOptions& options, RefinementResult& result) {
+  const auto nb = static_cast<Eigen::Index>(problem.blocks.size());
+  std::map<std::string, std::vector<DerivedRow>> by_name;
+  for (const refinement::SegmentMap& seg : problem.segments) {
+    const StateModel& state = *seg.state;
+    Solution sol;
+    sol.x = refinement::assemble_y(seg.y, values);
+    const StateLayout layout = state_layout(state, 1);
+    const auto partials = refinement::y_partials(seg.y, values);
+    for (std::size_t c = 0; c < state.contacts.size(); ++c)
+      for (DerivedRow& row : derived_rows(state, layout, sol, 0, c)) {
+        Eigen::RowVectorXd over_blocks = Eigen::RowVectorXd::Zero(nb);
+        for (const refinement::YPartial& p : partials)
+          over_blocks(static_cast<Eigen::Index>(p.block)) += row.gradient(p.entry) * p.value;
+        row.gradient = std::move(over_blocks);
+        by_name[row.name].push_back(std::move(row));
+      }
+  }
+  for (const auto& [name, rows] : by_name) {
+    if (result.parameters.count(name)) continue;  // a global of another contact
+    const ParameterEstimate bound = combine(rows, crlb, "refinement");
+    RefinedParameter p;
+    p.value = bound.value;
+    p.crlb_std = bound.std;
+    p.std = result.std_scale * bound.std;
+    const auto before = start.parameters.find(name);
+    p.start = before != start.parameters.end() ? before->second.value
+                                               : std::numeric_limits<double>::quiet_NaN();
+    const auto limits = options.bounds.find(name);
+    if (!std::isfinite(p.value) ||
+        (limits != options.bounds.end() &&
+         (p.value < limits->second.first || p.value > limits->second.second))) {
+      result.notes.push_back("derived " + name + " = " + std::to_string(p.value) +
+                             " is outside its bounds: not reported");
+      continue;
+    }
+    if (!(p.crlb_std <= options.max_std)) {
+      result.notes.push_back(name + " not identifiable: Cramér-Rao std " +
+                             std::to_string(p.crlb_std) + " m");
+      continue;
+    }
+    result.parameters[name] = p;
+  }
 }
 
 std::string not_identifiable(const refinement::Information& info,
@@ -275,6 +330,7 @@ RefinementResult refine(const std::vector<StateModel>& states,
     }
     result.parameters[problem.blocks[b].name] = p;
   }
+  add_derived(problem, values, info.covariance, start, options, result);
   result.identifiable = !result.parameters.empty();
   if (!result.identifiable) result.reason = "not identifiable: no parameter within max_std";
   return result;

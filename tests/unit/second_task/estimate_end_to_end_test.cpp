@@ -142,10 +142,9 @@ TEST(CylinderTask, CornerAloneGivesTheCornerAndTheRadius) {
                 e.truth["parameters"][name].get<double>(), 1e-9)
         << name;
     EXPECT_EQ(e.result["two_pass_parameters"][name]["source"], "corner");
-    // The radius is derived from the window constants (hypot(u, v)), which
-    // the refinement does not derive again: it stays the two-pass value.
-    EXPECT_EQ(e.result["parameters"][name]["source"],
-              std::string(name) == "cylinder_radius" ? "corner" : "refinement");
+    // The radius is derived from the window constants (hypot(u, v)); the
+    // refinement derives it again from its own values.
+    EXPECT_EQ(e.result["parameters"][name]["source"], "refinement");
   }
 }
 
