@@ -66,11 +66,11 @@ TEST(RefineNoise, OverSeedsItBeatsTheTwoPassAndReachesTheBound) {
   ASSERT_EQ(t.size(), peg_parameters().size());
   // The noise model is the simulator's: chi2/dof is 1 within its spread
   // (dof ~ 2,600 per seed).
-  EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
+  if (!kSanitizedBuild) EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
   for (const auto& [name, x] : t) {
     SCOPED_TRACE(name);
-    EXPECT_LE(x.refined_rms(), x.two_pass_rms());
     if (kSanitizedBuild) continue;  // a few seeds: no statistics
+    EXPECT_LE(x.refined_rms(), x.two_pass_rms());
     EXPECT_LE(x.refined_rms(), 1.2 * x.mean_crlb());
     // Unbiased: the mean error in bound stds within 3 standard errors of 0.
     EXPECT_LT(std::abs(x.mean_error()), 3.0 / std::sqrt(x.runs));
@@ -108,11 +108,11 @@ TEST(RefineNoise, APegSpinningAboutItsAxisInC2AndC23IsRefinedAsWell) {
   double chi2_sum = 0.0;
   const auto t = tally_seeds(seeds, config, chi2_sum);
   ASSERT_EQ(t.size(), peg_parameters().size());
-  EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
+  if (!kSanitizedBuild) EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
   for (const auto& [name, x] : t) {
     SCOPED_TRACE(name);
+    if (kSanitizedBuild) continue;  // a few seeds: no statistics
     EXPECT_LE(x.refined_rms(), x.two_pass_rms());
-    if (kSanitizedBuild) continue;
     EXPECT_LE(x.refined_rms(), 1.25 * x.mean_crlb());
     EXPECT_LT(std::abs(x.mean_error()), 3.0 / std::sqrt(x.runs));
     EXPECT_GE(x.covered, 43);
