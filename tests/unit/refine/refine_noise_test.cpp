@@ -66,7 +66,9 @@ TEST(RefineNoise, OverSeedsItBeatsTheTwoPassAndReachesTheBound) {
   ASSERT_EQ(t.size(), peg_parameters().size());
   // The noise model is the simulator's: chi2/dof is 1 within its spread
   // (dof ~ 2,600 per seed).
-  if (!kSanitizedBuild) EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
+  if (!kSanitizedBuild) {
+    EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
+  }
   for (const auto& [name, x] : t) {
     SCOPED_TRACE(name);
     if (kSanitizedBuild) continue;  // a few seeds: no statistics
@@ -108,7 +110,9 @@ TEST(RefineNoise, APegSpinningAboutItsAxisInC2AndC23IsRefinedAsWell) {
   double chi2_sum = 0.0;
   const auto t = tally_seeds(seeds, config, chi2_sum);
   ASSERT_EQ(t.size(), peg_parameters().size());
-  if (!kSanitizedBuild) EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
+  if (!kSanitizedBuild) {
+    EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
+  }
   for (const auto& [name, x] : t) {
     SCOPED_TRACE(name);
     if (kSanitizedBuild) continue;  // a few seeds: no statistics
