@@ -58,28 +58,31 @@ sim::SimConfig default_insertions() {
   return config;
 }
 
-TEST(RefineNoise, OverSeedsItBeatsTheTwoPassAndReachesTheBound) {
-  const int seeds = for_this_build(50, 3);
-  sim::SimConfig config = default_insertions();
+// Over the seeds of `config`: chi2/dof 1, and per parameter refined RMS <=
+// two-pass RMS and <= rms_limit x the bound, unbiased within 3 standard
+// errors, and 95% intervals covering the truth in [min_covered, max_covered]
+// seeds. Under the sanitizers (a few seeds) only that every run refines.
+void expect_at_the_bound(const sim::SimConfig& config, int seeds, double rms_limit, int min_covered,
+                         int max_covered) {
   double chi2_sum = 0.0;
   const auto t = tally_seeds(seeds, config, chi2_sum);
   ASSERT_EQ(t.size(), peg_parameters().size());
-  // The noise model is the simulator's: chi2/dof is 1 within its spread
-  // (dof ~ 2,600 per seed).
-  if (!kSanitizedBuild) {
-    EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
-  }
+  if (kSanitizedBuild) return;
+  // The noise model is the simulator's (dof ~ 2,600 per seed).
+  EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
   for (const auto& [name, x] : t) {
     SCOPED_TRACE(name);
-    if (kSanitizedBuild) continue;  // a few seeds: no statistics
     EXPECT_LE(x.refined_rms(), x.two_pass_rms());
-    EXPECT_LE(x.refined_rms(), 1.2 * x.mean_crlb());
-    // Unbiased: the mean error in bound stds within 3 standard errors of 0.
+    EXPECT_LE(x.refined_rms(), rms_limit * x.mean_crlb());
     EXPECT_LT(std::abs(x.mean_error()), 3.0 / std::sqrt(x.runs));
-    // 95% intervals cover the truth in 90-99% of the seeds.
-    EXPECT_GE(x.covered, 45);
-    EXPECT_LE(x.covered, 49);
+    EXPECT_GE(x.covered, min_covered);
+    EXPECT_LE(x.covered, max_covered);
   }
+}
+
+TEST(RefineNoise, OverSeedsItBeatsTheTwoPassAndReachesTheBound) {
+  // 95% intervals covering the truth in 90-99% of 50 seeds.
+  expect_at_the_bound(default_insertions(), for_this_build(50, 3), 1.2, 45, 49);
 }
 
 TEST(RefineNoise, LittleRockingInC1StillPinsHeightAndLength) {
@@ -104,23 +107,9 @@ TEST(RefineNoise, APegSpinningAboutItsAxisInC2AndC23IsRefinedAsWell) {
   // RMS / CRLB 0.97, 1.02, 1.03, 1.20, 0.95, 0.97; coverage 47, 46, 46, 44,
   // 47, 47 (hole_center_x one seed short of the 90% bar, within the seeds'
   // chance; docs/accuracy.md).
-  const int seeds = for_this_build(50, 2);
   sim::SimConfig config = default_insertions();
   config.spin_rate = 10.0 * sim::kDeg;
-  double chi2_sum = 0.0;
-  const auto t = tally_seeds(seeds, config, chi2_sum);
-  ASSERT_EQ(t.size(), peg_parameters().size());
-  if (!kSanitizedBuild) {
-    EXPECT_NEAR(chi2_sum / seeds, 1.0, 0.05);
-  }
-  for (const auto& [name, x] : t) {
-    SCOPED_TRACE(name);
-    if (kSanitizedBuild) continue;  // a few seeds: no statistics
-    EXPECT_LE(x.refined_rms(), x.two_pass_rms());
-    EXPECT_LE(x.refined_rms(), 1.25 * x.mean_crlb());
-    EXPECT_LT(std::abs(x.mean_error()), 3.0 / std::sqrt(x.runs));
-    EXPECT_GE(x.covered, 43);
-  }
+  expect_at_the_bound(config, for_this_build(50, 2), 1.25, 43, 50);
 }
 
 }  // namespace
