@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <typeinfo>
 
 #include "contactid/errors.hpp"
 #include "contactid/estimate/labelled_estimation.hpp"
@@ -18,6 +19,19 @@ constexpr double kNoiseFloor = 1e-9;
 // A warm-up that cannot estimate the noise stops after this many times its
 // length, so that memory stays bounded.
 constexpr std::size_t kWarmUpLimit = 10;
+
+// Whether two bound contacts give the same rows at every pose: the same
+// plugins (one instance, or instances of one plugin class: plugins are
+// default-constructed and describe() is const) and the same split of the
+// coordinates. Names and parameter names only decide columns, not values.
+bool same_rows(const BoundContact& a, const BoundContact& b) {
+  auto same_plugin = [](const auto& p, const auto& q) {
+    return p == q || (&p->descriptor() == &q->descriptor() && typeid(*p) == typeid(*q));
+  };
+  return same_plugin(a.model, b.model) && same_plugin(a.motion, b.motion) &&
+         a.constant_coordinates == b.constant_coordinates &&
+         a.free_coordinates == b.free_coordinates;
+}
 
 }  // namespace
 
@@ -44,6 +58,7 @@ StreamEngine::StreamEngine(StreamSetup setup) : setup_(std::move(setup)), filter
   scorers_.resize(S);
   information_.resize(S);
   globals_.resize(S);
+  estimate_cache_.resize(S);
   scores_.assign(S, 0.0);
   within_cap_.assign(S, 0);
   for (std::size_t s = 0; s < S; ++s) {
@@ -68,25 +83,68 @@ StreamEngine::StreamEngine(StreamSetup setup) : setup_(std::move(setup)), filter
 
 void StreamEngine::start(const PoseNoise& noise) {
   noise_ = noise;
-  for (std::size_t s = 0; s < setup_.states.size(); ++s)
-    if (!setup_.states[s].contacts.empty())
-      scorers_[s].emplace(setup_.states[s], setup_.fixed[s], noise, setup_.scores);
+  const std::size_t S = setup_.states.size();
+  state_contacts_.assign(S, {});
+  for (std::size_t s = 0; s < S; ++s) {
+    const auto& contacts = setup_.states[s].contacts;
+    if (contacts.empty()) continue;
+    scorers_[s].emplace(setup_.states[s], setup_.fixed[s], noise, setup_.scores);
+    for (std::size_t c = 0; c < contacts.size(); ++c) {
+      std::size_t u = 0;
+      while (
+          u < contacts_.size() &&
+          !same_rows(setup_.states[contacts_[u].first].contacts[contacts_[u].second], contacts[c]))
+        ++u;
+      if (u == contacts_.size()) contacts_.emplace_back(s, c);
+      state_contacts_[s].push_back(u);
+    }
+    pointers_.resize(std::max(pointers_.size(), contacts.size()));
+  }
+  sensitivities_.resize(contacts_.size());
 }
 
 void StreamEngine::score(const PoseMatrix& pose) {
+  for (std::size_t u = 0; u < contacts_.size(); ++u)
+    contact_sensitivity(setup_.states[contacts_[u].first].contacts[contacts_[u].second], pose,
+                        sensitivities_[u]);
   for (std::size_t s = 0; s < scorers_.size(); ++s) {
     if (!scorers_[s]) continue;  // free: the reference, score 0
-    const CausalScore c = scorers_[s]->push(pose);
+    const std::vector<std::size_t>& own = state_contacts_[s];
+    for (std::size_t c = 0; c < own.size(); ++c) pointers_[c] = &sensitivities_[own[c]];
+    const CausalScore c =
+        scorers_[s]->push(std::span<const ContactSensitivity* const>(pointers_.data(), own.size()));
     scores_[s] = c.score;
     within_cap_[s] = c.within_cap;
   }
   filter_.push(scores_);
   const std::size_t state = filter_.most_likely();
-  if (decided_ && *decided_ != state) information_[*decided_].close_segment();
+  if (decided_ && *decided_ != state) {
+    information_[*decided_].close_segment();
+    changed(*decided_);
+  }
   decided_ = state;
   // The decided state's own rows of this sample, unless it is a glitch.
-  if (scorers_[state] && within_cap_[state])
+  if (scorers_[state] && within_cap_[state] && scorers_[state]->whitened_A().rows() > 0) {
     information_[state].add(scorers_[state]->whitened_A(), scorers_[state]->whitened_b());
+    changed(state);
+  }
+}
+
+void StreamEngine::changed(std::size_t state) {
+  estimate_cache_[state].reset();
+  estimates_cache_.reset();
+}
+
+const GlobalEstimate& StreamEngine::cached_estimate(std::size_t state) const {
+  std::optional<GlobalEstimate>& cached = estimate_cache_.at(state);
+  if (cached) return *cached;
+  GlobalEstimate e = information_[state].estimate();
+  if (e.identifiable)
+    for (std::size_t j = 0; j < globals_[state].size(); ++j)
+      e.within_bounds = e.within_bounds && within_bounds(setup_.estimation, globals_[state][j],
+                                                         e.value(static_cast<Eigen::Index>(j)));
+  cached = std::move(e);
+  return *cached;
 }
 
 const StreamStep& StreamEngine::push(const PoseMatrix& pose) {
@@ -135,12 +193,7 @@ bool StreamEngine::finish() {
 }
 
 GlobalEstimate StreamEngine::state_estimate(std::size_t state) const {
-  GlobalEstimate e = information_.at(state).estimate();
-  if (e.identifiable)
-    for (std::size_t j = 0; j < globals_[state].size(); ++j)
-      e.within_bounds = e.within_bounds && within_bounds(setup_.estimation, globals_[state][j],
-                                                         e.value(static_cast<Eigen::Index>(j)));
-  return e;
+  return cached_estimate(state);
 }
 
 const std::vector<std::string>& StreamEngine::global_names(std::size_t state) const {
@@ -148,10 +201,11 @@ const std::vector<std::string>& StreamEngine::global_names(std::size_t state) co
 }
 
 std::map<std::string, ParameterEstimate> StreamEngine::estimates() const {
+  if (estimates_cache_) return *estimates_cache_;
   std::map<std::string, ParameterEstimate> out;
   for (std::size_t s = 0; s < setup_.states.size(); ++s) {
     if (setup_.states[s].contacts.empty()) continue;
-    const GlobalEstimate e = state_estimate(s);
+    const GlobalEstimate& e = cached_estimate(s);
     if (!e.identifiable || !e.within_bounds) continue;
     for (std::size_t j = 0; j < globals_[s].size(); ++j) {
       const auto jj = static_cast<Eigen::Index>(j);
@@ -161,6 +215,7 @@ std::map<std::string, ParameterEstimate> StreamEngine::estimates() const {
         out[globals_[s][j]] = {e.value(jj), e.std(jj), setup_.states[s].name};
     }
   }
+  estimates_cache_ = out;
   return out;
 }
 

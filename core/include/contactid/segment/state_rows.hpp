@@ -43,6 +43,46 @@ struct PoseSensitiveRows {
 };
 PoseSensitiveRows pose_sensitive_rows(const StateModel& state, const PoseMatrix& pose);
 
+/// What pose_sensitive_rows needs from one contact: its rows at the pose and
+/// at the six poses it is moved to for the forward differences. A state's
+/// rows at one pose are its contacts' rows stacked, so contacts shared by
+/// several states (c2 and c3 of c23) are evaluated once per pose and every
+/// state is assembled from them (assemble_pose_sensitive_rows). Kept between
+/// calls, the buffers are reused: no allocation once their sizes are known.
+struct ContactSensitivity {
+  ContactRows at;
+  std::array<ContactRows, 6> moved;  ///< position axes 0..2, then rotation axes
+};
+void contact_sensitivity(const BoundContact& contact, const PoseMatrix& pose,
+                         ContactSensitivity& out);
+
+/// Where each contact's columns go in its state's one-segment layout,
+/// computed once per state (the name look-ups are what made building one
+/// pose's rows cost more than the plugins' work).
+struct StateColumns {
+  std::vector<std::string> unknowns;  ///< state_layout(state, 1).names()
+  /// Per contact: its parameters' columns, then its constant coordinates'
+  /// columns, in the order of ContactRows::a.
+  std::vector<std::vector<Eigen::Index>> contact_columns;
+  std::vector<std::size_t> parameter_count;  ///< per contact
+};
+StateColumns state_columns(const StateModel& state);
+
+/// pose_sensitive_rows of a state from its contacts' sensitivities
+/// (contacts[c] for the state's contacts[c]), the same values; only A and b
+/// of out.rows are filled (no names, kinds or instruments), and `out` keeps
+/// its storage from call to call.
+void assemble_pose_sensitive_rows(const StateColumns& columns,
+                                  std::span<const ContactSensitivity* const> contacts,
+                                  PoseSensitiveRows& out);
+
+/// residual_covariance from rows already made sensitive (valid, with `rows`
+/// rows; otherwise C is left empty), into C and the scratch J, reusing their
+/// storage: the same values as residual_covariance.
+void residual_covariance_of(const PoseSensitiveRows& sens, const Eigen::VectorXd& y,
+                            const PoseNoise& noise, Eigen::Index rows, Eigen::MatrixXd& J,
+                            Eigen::MatrixXd& C);
+
 /// The expected shift of the rows under pose noise of covariance F F^T, to
 /// second order: E[b - A y] at a noisy pose = (b - A y) + (shift_b - shift_A y)
 /// with shift = 1/2 sum_j d^2(rows)/dt^2 along the pose direction F e_j

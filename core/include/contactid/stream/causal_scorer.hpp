@@ -20,12 +20,15 @@
 //   * before `window` samples have arrived, the window holds all of them.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "contactid/closure/state_system.hpp"
 #include "contactid/segment/pose_noise.hpp"
+#include "contactid/segment/state_rows.hpp"
 #include "contactid/segment/state_scores.hpp"
 #include "contactid/window/sliding_window.hpp"
 
@@ -47,6 +50,10 @@ class CausalStateScorer {
                     const ScoreSettings& settings, std::vector<std::size_t> lengths = {});
 
   CausalScore push(const PoseMatrix& pose);
+  /// The same from the sensitivities of the state's contacts at the pose
+  /// (contacts[c] for the state's contacts[c], contact_sensitivity): the
+  /// caller evaluates each contact once per pose for every state sharing it.
+  CausalScore push(std::span<const ContactSensitivity* const> contacts);
 
   /// The last sample's rows of the state, whitened, in the state's own
   /// layout (its global parameters, then one segment's window constants) and
@@ -60,6 +67,7 @@ class CausalStateScorer {
 
  private:
   const StateModel& state_;
+  StateColumns columns_;
   PoseNoise noise_;
   ScoreSettings settings_;
   std::vector<std::string> unknowns_;
@@ -74,6 +82,14 @@ class CausalStateScorer {
   window::RowFactor with_prior_;
   Eigen::MatrixXd Aw_;
   Eigen::VectorXd bw_;
+  // Per-sample buffers, kept so that a sample allocates nothing once their
+  // sizes are known (the sizes change only where a contact gains or loses rows).
+  std::vector<ContactSensitivity> own_;  ///< for push(pose)
+  std::vector<const ContactSensitivity*> own_pointers_;
+  PoseSensitiveRows sens_;
+  Eigen::MatrixXd A_free_, A_fixed_, J_, C_, Aw_fixed_, A_scored_;
+  Eigen::VectorXd b_, y_, b_scored_, e_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
 }  // namespace contactid::stream

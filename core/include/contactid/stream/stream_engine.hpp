@@ -24,7 +24,9 @@
 #include <cstddef>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "contactid/segment/segmentation.hpp"
@@ -101,13 +103,29 @@ class StreamEngine {
  private:
   void start(const PoseNoise& noise);
   void score(const PoseMatrix& pose);
+  void changed(std::size_t state);
+  const GlobalEstimate& cached_estimate(std::size_t state) const;
 
   StreamSetup setup_;
   std::optional<PoseNoise> noise_;
   bool noise_estimated_ = false;
   std::vector<PoseMatrix> warm_up_;
   std::vector<std::optional<CausalStateScorer>> scorers_;
+  // The distinct contacts of all states (c2 and c3 also make up c23): each
+  // one's rows and pose derivatives are evaluated once per sample, and every
+  // state that has it is assembled from them.
+  // Indices, not pointers, so that a copied engine stays whole.
+  std::vector<std::pair<std::size_t, std::size_t>> contacts_;  ///< (state, contact) of each
+  std::vector<ContactSensitivity> sensitivities_;              ///< per contacts_, this sample's
+  std::vector<std::vector<std::size_t>> state_contacts_;       ///< per state: into contacts_
+  std::vector<const ContactSensitivity*> pointers_;            ///< scratch for one state's
   std::vector<StateInformation> information_;
+  // estimates() is asked for after every sample, but a state's information
+  // changes only when a sample is decided to be in it or its segment closes:
+  // the estimates are kept until then (their fit has the SVD of a condition).
+  // Filled by the const accessors: one engine is not for concurrent readers.
+  mutable std::vector<std::optional<GlobalEstimate>> estimate_cache_;
+  mutable std::optional<std::map<std::string, ParameterEstimate>> estimates_cache_;
   std::vector<std::vector<std::string>> globals_;
   ForwardFilter filter_;
   std::vector<double> scores_;
