@@ -33,6 +33,8 @@ incompatible: []                # pairs of contacts that cannot be active togeth
 segmentation:                   # which state each sample is in (docs/segmentation.md)
   method: likelihood            # likelihood (default) | paper (R^2 acceptance, for comparison)
   window: 30                    # samples (paper: 30); or window_seconds: 0.6 for any rate
+  # window_stride: 1            # fit every n-th window start only; default window / 30 (1 here,
+                                # 20 for 0.6 s at 1 kHz); or window_stride_seconds
   alignment: centered           # centered | trailing | leading
   min_segment_samples: 10       # no run of a state is shorter; or min_segment_seconds: 0.2
   switch_penalty: 50.0          # log-likelihood cost of a change of state

@@ -6,6 +6,7 @@
 
 #include "contactid/errors.hpp"
 #include "contactid/solve/solve.hpp"
+#include "contactid/task/sample_durations.hpp"
 
 namespace contactid {
 namespace {
@@ -159,6 +160,7 @@ SegmentationSetup segmentation_setup(const TaskConfig& task, std::vector<StateMo
   setup.states = std::move(states);
   setup.network = network_of(task, s.min_segment_samples, s.switch_penalty);
   setup.scores.window = s.window;
+  setup.scores.window_stride = window_stride_of(s);
   setup.scores.alignment = s.alignment;
   setup.scores.outlier_scale = s.outlier_scale;
   setup.scores.residual_cap = s.residual_cap;

@@ -127,6 +127,41 @@ Eigen::MatrixXd columns_of(const Eigen::MatrixXd& A, const std::vector<Eigen::In
   return out;
 }
 
+// The window starts that are fitted: 0, s, 2s, ... below the last start,
+// and the last, so that with s <= W every sample lies in a fitted window.
+// With s = 1 these are all the starts, and index k is start k.
+class FittedStarts {
+ public:
+  FittedStarts(std::size_t last, std::size_t stride) : stride_(stride) {
+    for (std::size_t j = 0; j < last; j += stride) first_.push_back(j);
+    first_.push_back(last);
+  }
+
+  std::size_t size() const { return first_.size(); }
+  std::size_t operator[](std::size_t k) const { return first_[k]; }
+
+  /// Index of the first fitted start at or after `start` (start <= last).
+  std::size_t first_at_or_after(std::size_t start) const {
+    return std::min((start + stride_ - 1) / stride_, first_.size() - 1);
+  }
+
+  /// Index of the fitted start nearest `start` among those in [lo, hi], an
+  /// interval that holds `start` and at least one fitted start; ties go to
+  /// the earlier start.
+  std::size_t nearest(std::size_t start, std::size_t lo, std::size_t hi) const {
+    const std::size_t up = first_at_or_after(start);
+    if (first_[up] == start) return up;
+    const std::size_t down = up - 1;  // first_[0] = 0 <= start, so up > 0 here
+    if (first_[down] < lo) return up;
+    if (first_[up] > hi) return down;
+    return first_[up] - start < start - first_[down] ? up : down;
+  }
+
+ private:
+  std::size_t stride_;
+  std::vector<std::size_t> first_;
+};
+
 StateScores empty_scores(std::size_t n) {
   StateScores out;
   out.score.assign(n, 0.0);
@@ -158,7 +193,13 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   const double worst_sample = static_cast<double>(expected_rows(state)) * worst_row;
   if (n == 0) return out;
   const std::size_t W = std::min(settings.window, n);
-  const std::size_t starts = n - W + 1;
+  const FittedStarts starts(n - W, std::clamp<std::size_t>(settings.window_stride, 1, W));
+  // The fitted window that stands for the window `alignment` puts on sample
+  // i: the fitted start nearest the aligned one among those containing i.
+  auto fitted_window_of = [&](std::size_t i, WindowAlignment alignment) {
+    const std::size_t lo = i + 1 >= W ? i + 1 - W : 0, hi = std::min(i, n - W);
+    return starts.nearest(aligned_window_start(i, n, W, alignment), lo, hi);
+  };
 
   const StateRows rows = state_rows(state, poses);
   const Columns cols = split_columns(rows.unknowns, fixed.values);
@@ -190,10 +231,10 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
 
   // Unweighted fits give the unknowns at which each sample's row covariance
   // is evaluated (the covariance depends on them only through lever arms).
-  std::vector<Eigen::VectorXd> reference(starts);
-  for (std::size_t j = 0; j < starts; ++j) {
-    const auto [r0, m] = block_rows(j, W);
-    reference[j] = fit_block(A.middleRows(r0, m), b.segment(r0, m)).x;
+  std::vector<Eigen::VectorXd> reference(starts.size());
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const auto [r0, m] = block_rows(starts[k], W);
+    reference[k] = fit_block(A.middleRows(r0, m), b.segment(r0, m)).x;
   }
 
   // The fixed values may move within their uncertainty: their deviations
@@ -221,7 +262,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     bool ok = m > 0;
     if (ok) {
       const Eigen::VectorXd y =
-          full_unknowns(reference[aligned_window_start(i, n, W, WindowAlignment::centered)]);
+          full_unknowns(reference[fitted_window_of(i, WindowAlignment::centered)]);
       const Eigen::MatrixXd C = residual_covariance(state, poses[i], y, noise, m);
       Eigen::LLT<Eigen::MatrixXd> llt;
       if (C.size() > 0) llt.compute(C);
@@ -241,49 +282,61 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     usable_rows[i + 1] = usable_rows[i] + (ok ? m : 0);
   }
 
-  std::vector<BlockFit> fits(starts);
-  std::vector<double> per_dof(starts, std::numeric_limits<double>::infinity());
-  std::vector<double> inflation(starts, 1.0);
-  for (std::size_t j = 0; j < starts; ++j) {
+  std::vector<BlockFit> fits(starts.size());
+  std::vector<double> per_dof(starts.size(), std::numeric_limits<double>::infinity());
+  std::vector<double> inflation(starts.size(), 1.0);
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const std::size_t j = starts[k];
     const auto [r0, m] = block_rows(j, W);
     if (np > 0) {
       Eigen::MatrixXd Ab(m + np, Aw.cols());
       Ab << Aw.middleRows(r0, m), prior;
       Eigen::VectorXd bb(m + np);
       bb << bw.segment(r0, m), Eigen::VectorXd::Zero(np);
-      fits[j] = fit_block(Ab, bb);
+      fits[k] = fit_block(Ab, bb);
     } else {
-      fits[j] = fit_block(Aw.middleRows(r0, m), bw.segment(r0, m));
+      fits[k] = fit_block(Aw.middleRows(r0, m), bw.segment(r0, m));
     }
     const double used = static_cast<double>(usable_rows[j + W] - usable_rows[j] + np);
-    const double dof = used - static_cast<double>(fits[j].rank);
+    const double dof = used - static_cast<double>(fits[k].rank);
     if (dof > 0.0) {
-      per_dof[j] = fits[j].chi2 / dof;
-      inflation[j] = used / dof;
+      per_dof[k] = fits[k].chi2 / dof;
+      inflation[k] = used / dof;
     }
   }
 
+  // R^2 of each fitted window, computed once: with a stride, about `stride`
+  // samples take their diagnostics from one window, and its O(W) residual
+  // would otherwise be formed again for each.
+  std::vector<double> r2(starts.size(), kNaN);
+  std::vector<unsigned char> r2_known(starts.size(), 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t a = aligned_window_start(i, n, W, settings.alignment);
+    const std::size_t a = fitted_window_of(i, settings.alignment);
     if (std::isfinite(per_dof[a])) {
-      const auto [r0, m] = block_rows(a, W);
       const double dof = fits[a].chi2 / per_dof[a];
       out.windows.residual_std[i] = std::sqrt(per_dof[a]);
       out.windows.condition[i] = fits[a].condition;
       out.windows.accepted[i] = fits[a].chi2 <= chi2_quantile(dof, kAcceptanceZ);
-      out.windows.r2[i] =
-          centred_r2_of(b.segment(r0, m), b.segment(r0, m) - A_ext.middleRows(r0, m) * fits[a].x,
-                        rows.row_kind, r0);
+      if (!r2_known[a]) {
+        const auto [r0, m] = block_rows(starts[a], W);
+        r2[a] =
+            centred_r2_of(b.segment(r0, m), b.segment(r0, m) - A_ext.middleRows(r0, m) * fits[a].x,
+                          rows.row_kind, r0);
+        r2_known[a] = 1;
+      }
+      out.windows.r2[i] = r2[a];
     }
     if (!usable[i]) {
       out.score[i] = worst_sample;
       continue;
     }
-    std::size_t best = starts;
-    const std::size_t lo = i + 1 >= W ? i + 1 - W : 0, hi = std::min(i, starts - 1);
-    for (std::size_t j = lo; j <= hi; ++j)
-      if (std::isfinite(per_dof[j]) && (best == starts || per_dof[j] < per_dof[best])) best = j;
-    if (best == starts) {
+    // Among the fitted windows that contain sample i.
+    const std::size_t none = starts.size();
+    std::size_t best = none;
+    const std::size_t lo = i + 1 >= W ? i + 1 - W : 0, hi = std::min(i, n - W);
+    for (std::size_t k = starts.first_at_or_after(lo); k < starts.size() && starts[k] <= hi; ++k)
+      if (std::isfinite(per_dof[k]) && (best == none || per_dof[k] < per_dof[best])) best = k;
+    if (best == none) {
       out.score[i] = worst_sample;
       continue;
     }

@@ -43,7 +43,8 @@ double common_sample_period(const std::vector<Trajectory>& inputs) {
     if (std::abs(*step - *period) > kRateTolerance * *period) {
       std::ostringstream reason;
       reason << "recorded every " << *step << " s, but " << first->source << " every " << *period
-             << " s: a duration in seconds (segmentation.window_seconds, min_segment_seconds) "
+             << " s: a duration in seconds (segmentation.window_seconds, min_segment_seconds, "
+                "window_stride_seconds) "
                 "needs inputs of one rate; give the window in samples instead";
       throw InputError(input.source, 0, reason.str());
     }
@@ -59,13 +60,23 @@ SegmentationSettings at_sample_period(const SegmentationSettings& settings, doub
   if (settings.window_seconds) out.window = samples_in(*settings.window_seconds, period, 2);
   if (settings.min_segment_seconds)
     out.min_segment_samples = samples_in(*settings.min_segment_seconds, period, 1);
+  if (settings.window_stride_seconds)
+    out.window_stride = samples_in(*settings.window_stride_seconds, period, 1);
   return out;
+}
+
+std::size_t window_stride_of(const SegmentationSettings& settings) {
+  if (settings.window_stride) return *settings.window_stride;
+  const double per_paper_window =
+      static_cast<double>(settings.window) / static_cast<double>(kPaperWindowSamples);
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::round(per_paper_window)));
 }
 
 std::string describe_durations(const SegmentationSettings& resolved, double period) {
   std::ostringstream text;
   text << "sampled every " << period << " s: window " << resolved.window
-       << " samples, segments of at least " << resolved.min_segment_samples << " samples";
+       << " samples, segments of at least " << resolved.min_segment_samples
+       << " samples, window fits every " << window_stride_of(resolved) << " samples";
   return text.str();
 }
 

@@ -126,6 +126,8 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
   static const std::vector<std::string> keys = {"method",
                                                 "window",
                                                 "window_seconds",
+                                                "window_stride",
+                                                "window_stride_seconds",
                                                 "alignment",
                                                 "r2_threshold",
                                                 "condition_limit",
@@ -164,6 +166,12 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x > 0.0 && std::isfinite(x); }, "must be positive"))
         out.window_seconds = *v;
+    } else if (e.key == "window_stride") {
+      if (auto n = read_count(ctx, e, 1, "must be at least 1")) out.window_stride = *n;
+    } else if (e.key == "window_stride_seconds") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 0.0 && std::isfinite(x); }, "must be positive"))
+        out.window_stride_seconds = *v;
     } else if (e.key == "min_segment_seconds") {
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x > 0.0 && std::isfinite(x); }, "must be positive"))
@@ -188,8 +196,9 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
     }
   }
   // Both forms of one duration would leave the reader to guess which wins.
-  for (const auto& [samples, seconds] : {std::pair{"window", "window_seconds"},
-                                         std::pair{"min_segment_samples", "min_segment_seconds"}})
+  for (const auto& [samples, seconds] :
+       {std::pair{"window", "window_seconds"}, std::pair{"window_stride", "window_stride_seconds"},
+        std::pair{"min_segment_samples", "min_segment_seconds"}})
     if (line_of.count(samples) && line_of.count(seconds))
       ctx.problems.error(
           line_of[seconds], section.path + "." + seconds,

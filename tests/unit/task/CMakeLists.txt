@@ -7,4 +7,5 @@ contactid_test(NAME test_task
     test_task_plugins.cpp
     test_sample_durations.cpp
     test_task_refinement.cpp
+    test_task_stride.cpp
   LIBRARIES contactid_core yaml-cpp)

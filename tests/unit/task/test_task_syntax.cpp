@@ -45,7 +45,8 @@ TEST(TaskSyntax, UnknownKeyInSegmentationSuggests) {
   EXPECT_PROBLEM(f, line_with(text, "widnow"),
                  "segmentation.widnow: unknown key 'widnow'; did you mean 'window'?");
   EXPECT_PROBLEM(f, line_with(text, "widnow"),
-                 "(allowed: method, window, window_seconds, alignment, r2_threshold, "
+                 "(allowed: method, window, window_seconds, window_stride, "
+                 "window_stride_seconds, alignment, r2_threshold, "
                  "condition_limit, estimator, min_segment_samples, min_segment_seconds, "
                  "switch_penalty, outlier_scale, residual_cap, max_iterations)");
   EXPECT_EQ(test::problem_count(f->what), 1u);

@@ -7,7 +7,9 @@
 //   parameters until they are known), and each sample is scored with its own
 //   whitened residual e under the window that contains it and fits best
 //   (smallest chi^2 per degree of freedom): a sample is judged by the most
-//   favourable local explanation, so segment ends stay sharp. The score is
+//   favourable local explanation, so segment ends stay sharp. With a window
+//   stride s > 1 only the starts 0, s, 2s, ... and the last are fitted, and
+//   every choice above is made among those (docs/segmentation.md). The score is
 //   the log-likelihood ratio of "in contact" (e ~ N(0, 1)) against
 //   "unexplained" (e ~ N(0, kappa^2)), summed over the sample's rows:
 //       sum_r [ log kappa - (1 - 1/kappa^2) min(e_r^2 m / (m - k), cap) / 2 ],
@@ -34,6 +36,11 @@ namespace contactid {
 
 struct ScoreSettings {
   std::size_t window = 30;
+  /// likelihood method: the window starts 0, s, 2s, ... and the last are
+  /// fitted, s = window_stride (>= 1, at most the window: a larger one is
+  /// taken as the window, so that every sample is in a fitted window); 1 fits
+  /// them all.
+  std::size_t window_stride = 1;
   WindowAlignment alignment = WindowAlignment::centered;
   double outlier_scale = 3.0;  ///< kappa: spread of unexplained residuals, in noise stds
   double residual_cap = 25.0;  ///< cap on e^2 per row

@@ -3,6 +3,7 @@
 // recorded at 50 Hz and at 1 kHz (docs/segmentation.md, "Window in seconds").
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,13 +23,24 @@ std::optional<double> median_step(const Trajectory& input);
 /// and the engines take one number; and when no input has 2 samples.
 double common_sample_period(const std::vector<Trajectory>& inputs);
 
-/// `settings` with window and min_segment_samples taken from
-/// window_seconds and min_segment_seconds where those are given, rounded to
-/// the nearest count (at least 2 samples per window, 1 per segment).
+/// `settings` with window, min_segment_samples and window_stride taken from
+/// window_seconds, min_segment_seconds and window_stride_seconds where those
+/// are given, rounded to the nearest count (at least 2 samples per window, 1
+/// per segment and per stride).
 SegmentationSettings at_sample_period(const SegmentationSettings& settings, double period);
 
-/// "sampled every P s: window W samples, segments of at least M samples":
-/// what at_sample_period made of the durations, for the console.
+/// The paper's window (30 samples at 50 Hz), which is fitted at every start.
+inline constexpr std::size_t kPaperWindowSamples = 30;
+
+/// The likelihood method's window stride in samples: window_stride when
+/// given, else max(1, round(window / kPaperWindowSamples)), so that a window
+/// of any length is fitted about 30 times per window span (stride 1 for the
+/// paper's window, 20 for 0.6 s at 1 kHz; docs/segmentation.md, "Window stride").
+std::size_t window_stride_of(const SegmentationSettings& settings);
+
+/// "sampled every P s: window W samples, segments of at least M samples,
+/// window fits every S samples": what at_sample_period made of the
+/// durations, for the console.
 std::string describe_durations(const SegmentationSettings& resolved, double period);
 
 /// Windows spanning less than this see noise rather than motion: the paper's

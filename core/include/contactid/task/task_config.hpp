@@ -90,6 +90,13 @@ struct SegmentationSettings {
   /// window spans 0.6 s at 50 Hz but 30 ms at 1 kHz, where it sees noise,
   /// not motion.
   std::optional<double> window_seconds;
+  /// Likelihood method: only every window_stride-th window start is fitted
+  /// (and the last), >= 1. Windows a sample apart nearly coincide, so at
+  /// 1 kHz fitting all of them is wasted work. nullopt: the default,
+  /// max(1, round(window / 30)) (window_stride_of, task/sample_durations.hpp),
+  /// 1 for the paper's 30-sample window.
+  std::optional<std::size_t> window_stride;
+  std::optional<double> window_stride_seconds;  ///< the same in seconds, like window_seconds
   WindowAlignment alignment = WindowAlignment::centered;
   double r2_threshold = 0.99;      ///< paper: accept a model when R^2 >= this; in (0, 1]
   double condition_limit = 1.0e4;  ///< paper: ... and its column-scaled condition number <= this
