@@ -4,6 +4,7 @@ add_library(contactid_pegsim STATIC
   src/config.cpp
   src/peg_kinematics.cpp
   src/contact_phases.cpp
+  src/imperfections.cpp
   src/free_motion.cpp
   src/timeline.cpp
   src/simulate.cpp

@@ -202,8 +202,20 @@ po::options_description describe(SimConfig& c, DegreeOptions& d, Cli& cli) {
       "retreat-tilt-deg", option_with_default(&d.retreat_tilt, c.retreat_tilt / kDeg),
       "start/end pose rotation off the first/last contact pose");
 
+  po::options_description imperfect("Imperfections of a real insertion (all off by default)");
+  imperfect.add_options()("compliance", option_with_default(&c.compliance, c.compliance),
+                          "peak depth the peg presses into its contacts, m")(
+      "bounce-rate", option_with_default(&c.bounce_rate, c.bounce_rate),
+      "expected bounces per second of c1 and c2 (samples in a bounce are labelled free)")(
+      "bounce-duration", option_with_default(&c.bounce_duration, c.bounce_duration),
+      "duration of a bounce, s")("bounce-height",
+                                 option_with_default(&c.bounce_height, c.bounce_height),
+                                 "peak lift of a bounce, m")(
+      "rim-slip", option_with_default(&c.rim_slip, c.rim_slip),
+      "peak slide of the c2 rim contact along the rim (out and back), m");
+
   po::options_description all;
-  all.add(io).add(sampling).add(geometry).add(motion);
+  all.add(io).add(sampling).add(geometry).add(motion).add(imperfect);
   return all;
 }
 

@@ -58,6 +58,12 @@ double effective_c2_heading_amplitude(const SimConfig& c) {
                   0.9 * max_c23_tilt(c.peg_radius, c.hole_radius));
 }
 
+double max_rim_slip(const SimConfig& c) {
+  const double turn =
+      0.9 * max_c23_tilt(c.peg_radius, c.hole_radius) - effective_c2_heading_amplitude(c);
+  return std::max(0.0, turn) * c.hole_radius;
+}
+
 std::vector<std::string> config_errors(const SimConfig& c) {
   Checker k;
   const std::pair<const char*, double> all[] = {
@@ -91,6 +97,11 @@ std::vector<std::string> config_errors(const SimConfig& c) {
       {"retreat_height", c.retreat_height},
       {"retreat_tilt", c.retreat_tilt},
       {"spin_rate", c.spin_rate},
+      {"compliance", c.compliance},
+      {"bounce_rate", c.bounce_rate},
+      {"bounce_duration", c.bounce_duration},
+      {"bounce_height", c.bounce_height},
+      {"rim_slip", c.rim_slip},
   };
   for (const auto& [name, v] : all) k.finite(name, v);
   if (!k.errors.empty()) return k.errors;  // the rules below assume finite values
@@ -136,6 +147,17 @@ std::vector<std::string> config_errors(const SimConfig& c) {
                           " deg (min of c23_start_tilt and 0.9 acos(r / R_h))");
   }
   k.non_negative("free_lift", c.free_lift);
+
+  k.non_negative("compliance", c.compliance);
+  k.non_negative("bounce_rate", c.bounce_rate);
+  k.positive("bounce_duration", c.bounce_duration);
+  k.non_negative("bounce_height", c.bounce_height);
+  k.non_negative("rim_slip", c.rim_slip);
+  if (c.hole_radius > c.peg_radius && c.peg_radius > 0.0 && c.rim_slip > max_rim_slip(c)) {
+    k.add("rim_slip", fmt(c.rim_slip) + " m exceeds " + fmt(max_rim_slip(c)) +
+                          " m: with the c2 heading amplitude the heading would turn past 0.9 "
+                          "acos(r / R_h) from the contact's radius");
+  }
   return k.errors;
 }
 

@@ -46,19 +46,28 @@ Pose c1_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, doubl
   return Pose{R, tool_position(R, c.peg_length, c.peg_radius * lowest_rim_direction(R), contact)};
 }
 
-Pose c2_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, double phi) {
+Pose c2_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, double phi,
+             const PhaseImperfections& imperfections) {
   const double x = tau / c.c2_duration;
   const double s = min_jerk(x);
   const double theta = c.tilt + s * (effective_c23_start_tilt(c) - c.tilt);
   const double delta =
       effective_c2_heading_amplitude(c) * std::sin(kTwoPi * c.c2_heading_cycles * x);
-  // Leading point's horizontal offset from H2 along the heading is 2 r cos(theta)
-  // - w sin(theta); this w blends it from its free value (w = 0) to 2 R_h cos(delta),
-  // the far wall seen along the current heading, reaching c23's w(theta23) at s = 1.
-  const double w = s *
-                   (2.0 * c.peg_radius * std::cos(theta) - 2.0 * c.hole_radius * std::cos(delta)) /
-                   std::sin(theta);
-  return on_near_rim(c, ins, peg_orientation(ins.heading + delta, theta, phi), w);
+  // The rim contact, slid by eps along the rim from H2 (eps = 0 unless the
+  // operator lets it slide); the heading relative to its radius is delta - eps.
+  const double eps = rim_slip_angle(c, imperfections, x);
+  InsertionGeometry at = ins;
+  const Eigen::Vector3d centre = ins.near_rim + c.hole_radius * ins.approach;
+  at.near_rim = centre - c.hole_radius * Eigen::Vector3d(std::cos(ins.heading + eps),
+                                                         std::sin(ins.heading + eps), 0.0);
+  // Leading point's horizontal offset from the contact along the heading is 2 r
+  // cos(theta) - w sin(theta); this w blends it from its free value (w = 0) to
+  // 2 R_h cos(delta - eps), the far wall seen along the current heading,
+  // reaching c23's w(theta23) at s = 1.
+  const double w =
+      s * (2.0 * c.peg_radius * std::cos(theta) - 2.0 * c.hole_radius * std::cos(delta - eps)) /
+      std::sin(theta);
+  return on_near_rim(c, at, peg_orientation(ins.heading + delta, theta, phi), w);
 }
 
 Pose c23_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, double phi) {

@@ -51,8 +51,12 @@ SimResult simulate(const SimConfig& config) {
     const std::string label(state_name(ph.state));
     truth.segments.push_back(
         Segment{label, ph.insertion, ph.t_begin, ph.t_begin + ph.duration, first, end - 1});
+    for (const Bounce& b : ph.imperfections.bounces)
+      truth.bounces.push_back(BounceTruth{label, ph.insertion, ph.t_begin + b.tau_begin,
+                                          ph.t_begin + b.tau_begin + b.duration});
     for (std::size_t i = first; i < end; ++i) {
       const double t = static_cast<double>(i) / rate;
+      const bool lifted_off = timeline.in_bounce(k, t - ph.t_begin);
       const Pose pose = timeline.pose(k, t - ph.t_begin);
       exact.samples.push_back(make_sample(t, pose.R, pose.p));
       Eigen::Vector3d dp, omega;
@@ -62,7 +66,7 @@ SimResult simulate(const SimConfig& config) {
       const double angle = omega.norm();
       if (angle > 0.0) R = R * Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
       noisy.samples.push_back(make_sample(t, R, pose.p + dp));
-      noisy.labels.push_back(label);
+      noisy.labels.push_back(lifted_off ? std::string(state_name(State::free)) : label);
     }
   }
   exact.labels = noisy.labels;

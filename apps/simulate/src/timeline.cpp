@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <random>
 
 namespace contactid::sim {
 
@@ -61,6 +62,13 @@ Timeline::Timeline(const SimConfig& config) : config_(config) {
   }
   push_free(c.free_end_duration);
 
+  // Its own stream, apart from the sensor noise's mt19937_64(seed), so that
+  // imperfections do not change the noise and vice versa.
+  std::mt19937_64 rng(c.seed ^ 0x9e3779b97f4a7c15ULL);
+  for (Phase& ph : phases_)
+    if (ph.state != State::free)
+      ph.imperfections = draw_imperfections(c, ph.state, ph.duration, rng);
+
   // Free phases join their neighbours' exact end and start poses.
   for (std::size_t i = 0; i < phases_.size(); ++i) {
     Phase& ph = phases_[i];
@@ -83,17 +91,29 @@ Pose Timeline::pose(std::size_t i, double tau) const {
   const Phase& ph = phases_.at(i);
   tau = std::clamp(tau, 0.0, ph.duration);
   const double phi = ph.phi_begin + (ph.spinning ? config_.spin_rate * tau : 0.0);
+  if (ph.state == State::free) return ph.free.at(tau);
+  const InsertionGeometry& ins = insertions_.at(ph.insertion);
+  Pose pose;
   switch (ph.state) {
-    case State::free:
-      return ph.free.at(tau);
     case State::c1:
-      return c1_pose(config_, insertions_.at(ph.insertion), tau, phi);
+      pose = c1_pose(config_, ins, tau, phi);
+      break;
     case State::c2:
-      return c2_pose(config_, insertions_.at(ph.insertion), tau, phi);
-    case State::c23:
-      return c23_pose(config_, insertions_.at(ph.insertion), tau, phi);
+      pose = c2_pose(config_, ins, tau, phi, ph.imperfections);
+      break;
+    default:
+      pose = c23_pose(config_, ins, tau, phi);
+      break;
   }
-  return ph.free.at(tau);
+  const PhaseImperfections& imp = ph.imperfections;
+  pose.p += penetration_depth(config_, imp, tau, ph.duration) *
+                pressing_direction(ph.state, pose.R, ins.approach) +
+            bounce_lift(config_, imp, tau) * Eigen::Vector3d::UnitZ();
+  return pose;
+}
+
+bool Timeline::in_bounce(std::size_t i, double tau) const {
+  return sim::in_bounce(phases_.at(i).imperfections, tau);
 }
 
 }  // namespace contactid::sim

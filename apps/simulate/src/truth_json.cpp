@@ -42,6 +42,11 @@ nlohmann::json config_to_json(const SimConfig& c) {
       {"retreat_tilt", c.retreat_tilt},
       {"spin_rate", c.spin_rate},
       {"spin_in_c1", c.spin_in_c1},
+      {"compliance", c.compliance},
+      {"bounce_rate", c.bounce_rate},
+      {"bounce_duration", c.bounce_duration},
+      {"bounce_height", c.bounce_height},
+      {"rim_slip", c.rim_slip},
   };
 }
 
@@ -72,11 +77,20 @@ nlohmann::json truth_to_json(const SimResult& result) {
         {{"insertion", g.index}, {"heading", g.heading}, {"near_rim", near}, {"far_wall", far}});
   }
 
+  json bounces = json::array();
+  for (const BounceTruth& b : truth.bounces) {
+    bounces.push_back({{"state", b.state},
+                       {"insertion", b.insertion},
+                       {"t_begin", b.t_begin},
+                       {"t_end", b.t_end}});
+  }
+
   const auto& samples = result.trajectory.samples;
   return json{
       {"parameters", parameters},
       {"segments", segments},
       {"rim_points", rim_points},
+      {"bounces", bounces},
       {"insertions", insertions},
       {"noise",
        {{"position_std", result.config.position_noise},

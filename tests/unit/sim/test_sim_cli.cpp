@@ -111,6 +111,42 @@ TEST_F(SimCli, ReportsUnwritableOutput) {
   EXPECT_NE(err().find("cannot write"), std::string::npos) << err();
 }
 
+// The imperfections' options reach the truth, and bounce samples are labelled
+// free in the CSV at the times the truth lists.
+TEST_F(SimCli, ImperfectionsAreWrittenToTheTruthAndTheLabels) {
+  ASSERT_EQ(run(files() + " --rate 200 --insertions 2 --compliance 4e-6 --bounce-rate 2 "
+                          "--bounce-duration 0.05 --bounce-height 1e-4 --rim-slip 1e-4"),
+            0)
+      << err();
+  const Trajectory poses = io::read_pose_file(dir_ / "poses.csv");
+  const nlohmann::json truth = nlohmann::json::parse(slurp("truth.json"));
+  const nlohmann::json& config = truth.at("config");
+  EXPECT_DOUBLE_EQ(config.at("compliance").get<double>(), 4e-6);
+  EXPECT_DOUBLE_EQ(config.at("bounce_rate").get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(config.at("bounce_duration").get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(config.at("bounce_height").get<double>(), 1e-4);
+  EXPECT_DOUBLE_EQ(config.at("rim_slip").get<double>(), 1e-4);
+  const nlohmann::json& bounces = truth.at("bounces");
+  ASSERT_FALSE(bounces.empty());
+  std::size_t free_inside = 0, inside = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const double t = poses.samples[i].t;
+    for (const auto& b : bounces) {
+      if (t > b.at("t_begin").get<double>() && t < b.at("t_end").get<double>()) {
+        ++inside;
+        free_inside += poses.labels[i] == "free";
+      }
+    }
+  }
+  EXPECT_GT(inside, 0u);
+  EXPECT_EQ(free_inside, inside);
+}
+
+TEST_F(SimCli, AnImpossibleRimSlipIsABadOption) {
+  EXPECT_EQ(run(files() + " --rim-slip 0.01"), 2);
+  EXPECT_NE(err().find("rim_slip: 0.01 m exceeds"), std::string::npos) << err();
+}
+
 TEST_F(SimCli, HelpAndVersion) {
   EXPECT_EQ(run("--help"), 0);
   EXPECT_NE(slurp("stdout.txt").find("--clearance-ratio"), std::string::npos);

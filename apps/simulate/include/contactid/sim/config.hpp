@@ -66,6 +66,14 @@ struct SimConfig {
   // Spin about the peg axis.
   double spin_rate = 0.0;   ///< rad/s during c2 and c23
   bool spin_in_c1 = false;  ///< spin during c1 too
+
+  // Imperfections of a real insertion (imperfections.hpp); all off by default,
+  // which leaves the exact kinematics above.
+  double compliance = 0.0;        ///< peak depth the peg presses into its contacts, m
+  double bounce_rate = 0.0;       ///< expected bounces per second of c1 and c2
+  double bounce_duration = 0.03;  ///< s, the contact lost and the sample labelled free
+  double bounce_height = 2e-4;    ///< peak lift of a bounce, m
+  double rim_slip = 0.0;          ///< peak slide of the c2 rim contact along the rim, m
 };
 
 /// The c23 start tilt actually used: min(c23_start_tilt, 0.9 acos(r / R_h)).
@@ -78,6 +86,11 @@ double effective_c23_start_tilt(const SimConfig& config);
 /// acos(r / R_h) the leading tip point would have to cross the far wall while the
 /// underside stays on the near rim (w would turn positive).
 double effective_c2_heading_amplitude(const SimConfig& config);
+
+/// The largest rim_slip accepted: the rim contact may turn by at most
+/// 0.9 acos(r / R_h) minus the c2 heading amplitude, so that the heading
+/// relative to the contact's radius stays within the c2 bound above.
+double max_rim_slip(const SimConfig& config);
 
 /// All violated rules, one message each ("rate: 0 must be in (0, 10000] Hz"),
 /// empty when the config is usable. Checks every setting in one pass.

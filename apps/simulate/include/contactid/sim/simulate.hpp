@@ -32,6 +32,24 @@
 //   Spin: phi grows at spin_rate during c2 and c23 (and c1 with spin_in_c1),
 //   and is carried unchanged through the other phases.
 //
+//   Imperfections (imperfections.hpp, off by default), added to the contact
+//   poses above, each drawn per contact phase from mt19937_64(seed ^
+//   0x9e3779b97f4a7c15), apart from the noise stream:
+//   compliance  p += delta(t) n: the peg presses into its contacts by delta in
+//         [0, compliance] (three sinusoids at 0.5, 1.3, 2.9 Hz with random
+//         phases, ramped from 0 over the first and last 30 ms of the phase)
+//         along n = -z (c1), the peg side's outward normal R m_low at the rim
+//         (c2), their bisector with the far wall's normal u (c23; near upright
+//         the two walls are nearly opposite, so each contact then penetrates
+//         by only delta sqrt((1 + n2 . u) / 2)).
+//   bounces  in c1 and c2, Poisson at bounce_rate, bounce_duration long, at
+//         least 0.1 s from the phase ends: p += bounce_height sin^2 e_z. The
+//         samples strictly inside are labelled free; the truth lists them
+//         under "bounces", the phases stay the segments.
+//   rim slip  in c2 the rim contact slides along the rim by rim_slip (random
+//         sign, 0.5-1 of it) sin^2(pi x) and back: the operator does not pivot
+//         about a fixed rim point as the paper anticipates.
+//
 //   Phase boundaries are pose-continuous (velocities may jump at c1 starts).
 //   Sampling: t_i = i / rate, from 0 to the total duration inclusive; sample i
 //   belongs to the phase [t_begin, t_end) that contains t_i (the last sample to
@@ -65,11 +83,21 @@ struct Segment {
   std::size_t last_index = 0;
 };
 
+/// A bounce as it was sampled: the contact lost between t_begin and t_end,
+/// its samples labelled free inside a phase of state `state`.
+struct BounceTruth {
+  std::string state;
+  int insertion = -1;
+  double t_begin = 0.0;
+  double t_end = 0.0;
+};
+
 struct Truth {
   /// DESIGN.md names in its order: peg_radius, peg_length, surface_height,
   /// hole_center_x, hole_center_y, hole_radius.
   std::vector<std::pair<std::string, double>> parameters;
-  std::vector<Segment> segments;
+  std::vector<Segment> segments;  ///< the phases; bounces inside them are in `bounces`
+  std::vector<BounceTruth> bounces;
   std::vector<InsertionGeometry> insertions;  ///< H2 (near_rim) and P3 (far_wall)
   double c23_start_tilt = 0.0;                ///< effective theta23
   double c2_heading_amplitude = 0.0;          ///< effective B2
@@ -87,9 +115,9 @@ SimResult simulate(const SimConfig& config);
 
 /// {"parameters": {name: value}, "segments": [{state, insertion, t_begin, t_end,
 /// first_index, last_index}], "rim_points": [{"state": "c2"|"c3", "insertion": k,
-/// "point": [x, y]}], "insertions": [{insertion, heading, near_rim, far_wall}],
-/// "noise": {position_std, orientation_std}, "seed", "sample_count", "duration",
-/// "effective": {c23_start_tilt, c2_heading_amplitude}, "config": {every SimConfig
+/// "point": [x, y]}], "bounces": [{state, insertion, t_begin, t_end}], "insertions": [{insertion,
+/// heading, near_rim, far_wall}], "noise": {position_std, orientation_std}, "seed", "sample_count",
+/// "duration", "effective": {c23_start_tilt, c2_heading_amplitude}, "config": {every SimConfig
 /// field by its member name, SI units}}.
 nlohmann::json truth_to_json(const SimResult& result);
 

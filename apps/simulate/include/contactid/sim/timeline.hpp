@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "contactid/sim/config.hpp"
+#include "contactid/sim/imperfections.hpp"
 
 namespace contactid::sim {
 
@@ -37,7 +38,10 @@ InsertionGeometry insertion_geometry(const SimConfig& config, int k);
 /// c1: lowest rim point on the surface, sliding to H2 (its end is c2's start).
 Pose c1_pose(const SimConfig& config, const InsertionGeometry& ins, double tau, double phi);
 /// c2: H2 on the underside generator, axial w from 0 to w(theta23), w <= 0.
-Pose c2_pose(const SimConfig& config, const InsertionGeometry& ins, double tau, double phi);
+/// With a rim slip the contact is the rim point turned from H2 by
+/// rim_slip_angle() about the hole axis instead (imperfections.hpp).
+Pose c2_pose(const SimConfig& config, const InsertionGeometry& ins, double tau, double phi,
+             const PhaseImperfections& imperfections = {});
 /// c23: c2's incidence plus the leading rim point on the wall at P3.
 Pose c23_pose(const SimConfig& config, const InsertionGeometry& ins, double tau, double phi);
 
@@ -57,12 +61,13 @@ struct FreeMotion {
 
 struct Phase {
   State state = State::free;
-  int insertion = -1;      ///< -1 for free phases
-  double t_begin = 0.0;    ///< s
-  double duration = 0.0;   ///< s
-  double phi_begin = 0.0;  ///< spin angle at the start, rad
-  bool spinning = false;   ///< phi grows at spin_rate through the phase
-  FreeMotion free;         ///< used when state == free
+  int insertion = -1;                ///< -1 for free phases
+  double t_begin = 0.0;              ///< s
+  double duration = 0.0;             ///< s
+  double phi_begin = 0.0;            ///< spin angle at the start, rad
+  bool spinning = false;             ///< phi grows at spin_rate through the phase
+  FreeMotion free;                   ///< used when state == free
+  PhaseImperfections imperfections;  ///< contact phases; all zero unless configured
 };
 
 class Timeline {
@@ -73,8 +78,10 @@ class Timeline {
   const std::vector<Phase>& phases() const { return phases_; }
   const std::vector<InsertionGeometry>& insertions() const { return insertions_; }
   double duration() const;
-  /// Pose of phase i at tau (clamped to [0, duration]).
+  /// Pose of phase i at tau (clamped to [0, duration]), imperfections included.
   Pose pose(std::size_t i, double tau) const;
+  /// True while a bounce of phase i has lifted the peg off at tau.
+  bool in_bounce(std::size_t i, double tau) const;
 
  private:
   SimConfig config_;
