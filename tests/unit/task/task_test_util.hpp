@@ -102,3 +102,16 @@ inline std::size_t problem_count(const std::string& message) {
         << "expected line " << (line) << " with \"" << (reason) << "\" in:\n"               \
         << (failure)->what;                                                                 \
   } while (0)
+
+/// Expects parsing `text` to fail with exactly one problem, `reason`, at the
+/// line holding `needle`, and the failure to name that line and kSource.
+#define EXPECT_ONLY_PROBLEM_AT(text, needle, reason)                                   \
+  do {                                                                                 \
+    const std::string text_ = (text);                                                  \
+    const std::size_t line_ = ::contactid::test::line_with(text_, (needle));           \
+    const auto failure_ = ::contactid::test::parse_failure(text_);                     \
+    EXPECT_PROBLEM(failure_, line_, (reason));                                         \
+    EXPECT_EQ(::contactid::test::problem_count(failure_->what), 1u) << failure_->what; \
+    EXPECT_EQ(failure_->line, line_);                                                  \
+    EXPECT_EQ(failure_->file, ::contactid::test::kSource);                             \
+  } while (0)

@@ -79,12 +79,7 @@ class TaskRefinementBadValue : public testing::TestWithParam<BadValue> {};
 
 TEST_P(TaskRefinementBadValue, IsReportedAtItsLine) {
   const BadValue& c = GetParam();
-  const std::string text = replaced(example_text(), c.original, c.changed);
-  const auto f = parse_failure(text);
-  EXPECT_PROBLEM(f, line_with(text, c.changed), c.reason);
-  EXPECT_EQ(test::problem_count(f->what), 1u) << f->what;
-  EXPECT_EQ(f->line, line_with(text, c.changed));
-  EXPECT_EQ(f->file, test::kSource);
+  EXPECT_ONLY_PROBLEM_AT(replaced(example_text(), c.original, c.changed), c.changed, c.reason);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -70,12 +70,7 @@ class TaskStrideBadValue : public testing::TestWithParam<BadStride> {};
 
 TEST_P(TaskStrideBadValue, IsReportedAtItsLine) {
   const BadStride& c = GetParam();
-  const std::string text = with_stride(c.line);
-  const auto f = parse_failure(text);
-  EXPECT_PROBLEM(f, line_with(text, c.line), c.reason);
-  EXPECT_EQ(test::problem_count(f->what), 1u) << f->what;
-  EXPECT_EQ(f->line, line_with(text, c.line));
-  EXPECT_EQ(f->file, test::kSource);
+  EXPECT_ONLY_PROBLEM_AT(with_stride(c.line), c.line, c.reason);
 }
 
 INSTANTIATE_TEST_SUITE_P(
