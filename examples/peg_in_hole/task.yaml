@@ -38,6 +38,8 @@ segmentation:                   # which state each sample is in (docs/segmentati
   alignment: centered           # centered | trailing | leading
   min_segment_samples: 10       # no run of a state is shorter; or min_segment_seconds: 0.2
   switch_penalty: 50.0          # log-likelihood cost of a change of state
+  # switch_penalty_rate: 50     # the rate the penalty is set for; scaled by sqrt(rate / 50)
+                                # at others: set it with window_seconds for logs above 50 Hz
   outlier_scale: 3.0            # spread of residuals no contact explains, in noise stds
   residual_cap: 25.0            # cap on a row's squared normalised residual (outliers)
   max_iterations: 10            # segmentation-estimation rounds

@@ -184,8 +184,7 @@ int run(const Options& opt) {
   std::vector<std::vector<PoseMatrix>> poses;
   for (const auto& t : inputs) poses.push_back(to_matrices(t));
   const OutlierScreen screen = app::screen_inputs(task, inputs, poses, std::cerr);
-  if (task.segmentation.window_seconds || task.segmentation.min_segment_seconds ||
-      task.segmentation.window_stride_seconds) {
+  if (needs_sample_period(task.segmentation)) {
     const double period = common_sample_period(inputs);
     task.segmentation = at_sample_period(task.segmentation, period);
     std::cout << describe_durations(task.segmentation, period) << '\n';

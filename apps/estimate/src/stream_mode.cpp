@@ -197,8 +197,7 @@ int run_stream(const StreamRequest& request, std::ostream& out, std::ostream& er
 
   // Durations in seconds need the sampling period: the engine is made once
   // the first kRateSamples samples have given it (their lines follow then).
-  const bool in_seconds = task.segmentation.window_seconds.has_value() ||
-                          task.segmentation.min_segment_seconds.has_value();
+  const bool in_seconds = needs_sample_period(task.segmentation);
   WindowSpanCheck window_check(source, err);
   std::optional<stream::StreamEngine> engine;
   auto make_engine = [&](const Trajectory* early) {

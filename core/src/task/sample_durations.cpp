@@ -62,7 +62,15 @@ SegmentationSettings at_sample_period(const SegmentationSettings& settings, doub
     out.min_segment_samples = samples_in(*settings.min_segment_seconds, period, 1);
   if (settings.window_stride_seconds)
     out.window_stride = samples_in(*settings.window_stride_seconds, period, 1);
+  if (settings.switch_penalty_rate)
+    out.switch_penalty =
+        settings.switch_penalty * std::sqrt(1.0 / (period * *settings.switch_penalty_rate));
   return out;
+}
+
+bool needs_sample_period(const SegmentationSettings& settings) {
+  return settings.window_seconds || settings.min_segment_seconds ||
+         settings.window_stride_seconds || settings.switch_penalty_rate;
 }
 
 std::size_t window_stride_of(const SegmentationSettings& settings) {
@@ -77,6 +85,9 @@ std::string describe_durations(const SegmentationSettings& resolved, double peri
   text << "sampled every " << period << " s: window " << resolved.window
        << " samples, segments of at least " << resolved.min_segment_samples
        << " samples, window fits every " << window_stride_of(resolved) << " samples";
+  if (resolved.switch_penalty_rate)
+    text << ", switch penalty " << resolved.switch_penalty << " (set for "
+         << *resolved.switch_penalty_rate << " Hz)";
   return text.str();
 }
 

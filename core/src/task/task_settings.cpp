@@ -135,6 +135,7 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
                                                 "min_segment_samples",
                                                 "min_segment_seconds",
                                                 "switch_penalty",
+                                                "switch_penalty_rate",
                                                 "outlier_scale",
                                                 "residual_cap",
                                                 "max_iterations"};
@@ -148,6 +149,10 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
         out.switch_penalty = *v;
+    } else if (e.key == "switch_penalty_rate") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x > 0.0 && std::isfinite(x); }, "must be positive"))
+        out.switch_penalty_rate = *v;
     } else if (e.key == "outlier_scale") {
       // kappa <= 1 would make an unexplained residual likelier than a fitting one.
       if (auto v = read_ranged(

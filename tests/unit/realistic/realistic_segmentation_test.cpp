@@ -44,6 +44,9 @@ TaskConfig task_at(double rate, SegmentationMethod method) {
   task.segmentation.method = method;
   task.segmentation.window_seconds = 0.6;
   task.segmentation.min_segment_seconds = 0.2;
+  // The example's penalty is set for 50 Hz: at 1 kHz and 0.1 mm, unscaled,
+  // spurious runs of c2 and c3 took a quarter of c1 (agreement 73-76%).
+  task.segmentation.switch_penalty_rate = 50.0;
   task.segmentation = at_sample_period(task.segmentation, 1.0 / rate);
   return task;
 }
@@ -101,6 +104,7 @@ struct Tally {
 };
 
 void print(const char* scenario, const char* method, const Tally& t) {
+  if (t.runs == 0) return;
   std::printf(
       "[ figures  ] %s, %s: agreement >= 95%% in %d of %d seeds (mean %.4f); boundaries all "
       "within 0.1 s in %d (worst %.3f s, %d runs with one unmatched); every parameter within "
@@ -113,16 +117,21 @@ struct Comparison {
   Tally likelihood, paper;
 };
 
-Comparison compare_methods(double rate, double noise, int seeds) {
+// The paper's method on the first `paper_seeds` of the same logs (it fits
+// every window from scratch, which at 1 kHz takes ~10 s a log).
+Comparison compare_methods(double rate, double noise, int seeds, int paper_seeds) {
   Comparison c;
   const TaskConfig likelihood = task_at(rate, SegmentationMethod::likelihood);
   const TaskConfig paper = task_at(rate, SegmentationMethod::paper);
   for (int seed = 1; seed <= seeds; ++seed) {
     const auto sim = sim::simulate(imperfect(rate, noise, static_cast<std::uint64_t>(seed)));
     c.likelihood.add(run_one(sim, likelihood));
-    c.paper.add(run_one(sim, paper));
+    if (seed <= paper_seeds) c.paper.add(run_one(sim, paper));
   }
   return c;
+}
+Comparison compare_methods(double rate, double noise, int seeds) {
+  return compare_methods(rate, noise, seeds, seeds);
 }
 
 const int kSeeds = test::for_this_build(30, 2);
@@ -141,7 +150,9 @@ void expect_the_bars(const char* scenario, const Comparison& c, double worst_off
   EXPECT_GE(c.likelihood.agreeing, (9 * c.likelihood.runs + 9) / 10);
   EXPECT_EQ(c.likelihood.unmatched, 0);
   EXPECT_LE(c.likelihood.worst_offset, worst_offset_limit);
-  EXPECT_GT(c.likelihood.mean_agreement(), c.paper.mean_agreement());
+  if (c.paper.runs > 0) {
+    EXPECT_GT(c.likelihood.mean_agreement(), c.paper.mean_agreement());
+  }
 }
 
 TEST(Realistic, ImperfectInsertionsAt50Hz) {
@@ -159,6 +170,13 @@ TEST(Realistic, ImperfectInsertionsAt50HzWithMuchNoise) {
 // 0.6 s windows are 120 samples here, fitted at stride 4 (docs/segmentation.md).
 TEST(Realistic, ImperfectInsertionsAt200Hz) {
   expect_the_bars("200 Hz, 0.05 mm / 0.05 deg", compare_methods(200.0, 0.05, kSeeds), 0.1);
+}
+
+// 1 kHz (600-sample windows at stride 20) with the most noise, where an
+// unscaled switch penalty failed; 5 seeds, as each takes ~6 s.
+TEST(Realistic, ImperfectInsertionsAt1kHzWithMuchNoise) {
+  if (test::kSanitizedBuild) GTEST_SKIP() << "a minute per log under the sanitizers";
+  expect_the_bars("1 kHz, 0.1 mm / 0.1 deg", compare_methods(1000.0, 0.1, 5, 0), 0.2);
 }
 
 }  // namespace

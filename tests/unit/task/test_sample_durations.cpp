@@ -45,6 +45,22 @@ TEST(SampleDurations, WindowAndSegmentInSecondsBecomeSamples) {
   EXPECT_EQ(at_sample_period(s, 0.02).window, 32u);
 }
 
+// Over a stretch of fixed duration the per-sample score differences of two
+// states sum to a random walk of sqrt(samples) spread; the penalty keeps pace.
+TEST(SampleDurations, TheSwitchPenaltyScalesWithTheRootOfTheRate) {
+  SegmentationSettings s;
+  s.switch_penalty = 50.0;
+  EXPECT_FALSE(needs_sample_period(s));
+  EXPECT_EQ(at_sample_period(s, 0.001).switch_penalty, 50.0);  // no rate given: as it is
+  s.switch_penalty_rate = 50.0;
+  EXPECT_TRUE(needs_sample_period(s));
+  EXPECT_NEAR(at_sample_period(s, 1.0 / 50.0).switch_penalty, 50.0, 1e-12);
+  EXPECT_NEAR(at_sample_period(s, 1.0 / 200.0).switch_penalty, 100.0, 1e-12);
+  EXPECT_NEAR(at_sample_period(s, 1.0 / 1000.0).switch_penalty, 50.0 * std::sqrt(20.0), 1e-12);
+  EXPECT_NE(describe_durations(at_sample_period(s, 0.005), 0.005).find("switch penalty 100"),
+            std::string::npos);
+}
+
 TEST(SampleDurations, CountsInSamplesAreLeftAlone) {
   SegmentationSettings s;
   s.window = 40;

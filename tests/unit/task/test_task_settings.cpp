@@ -62,6 +62,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "segmentation.method: expected one of likelihood, paper, got 'hmm'"},
         BadValue{"switch_penalty: 50.0", "switch_penalty: -1",
                  "segmentation.switch_penalty: must be at least 0 (got -1)"},
+        BadValue{"# switch_penalty_rate: 50", "switch_penalty_rate: 0",
+                 "segmentation.switch_penalty_rate: must be positive (got 0)"},
+        BadValue{"# switch_penalty_rate: 50", "switch_penalty_rate: fast",
+                 "segmentation.switch_penalty_rate: expected a finite number, got 'fast'"},
         BadValue{"outlier_scale: 3.0", "outlier_scale: 1",
                  "segmentation.outlier_scale: must be greater than 1 (got 1)"},
         BadValue{"residual_cap: 25.0", "residual_cap: 0",
@@ -128,6 +132,15 @@ TEST(TaskSettings, DurationsInSecondsAreRead) {
   EXPECT_EQ(c.segmentation.window_seconds, 0.6);
   EXPECT_EQ(c.segmentation.min_segment_seconds, 0.2);
   EXPECT_EQ(c.line_of("segmentation.window_seconds"), line_with(text, "window_seconds: 0.6"));
+}
+
+TEST(TaskSettings, TheSwitchPenaltysRateIsRead) {
+  const std::string text = replaced(example_text(), "switch_penalty: 50.0",
+                                    "switch_penalty: 40\n  switch_penalty_rate: 50");
+  const TaskConfig c = parse_task_config(text, "x.yaml");
+  EXPECT_EQ(c.segmentation.switch_penalty, 40.0);
+  EXPECT_EQ(c.segmentation.switch_penalty_rate, 50.0);
+  EXPECT_FALSE(parse_task_config(example_text(), "x.yaml").segmentation.switch_penalty_rate);
 }
 
 TEST(TaskSettings, ADurationInSamplesAndInSecondsIsAnError) {

@@ -27,7 +27,12 @@ double common_sample_period(const std::vector<Trajectory>& inputs);
 /// window_seconds, min_segment_seconds and window_stride_seconds where those
 /// are given, rounded to the nearest count (at least 2 samples per window, 1
 /// per segment and per stride).
+/// The switch penalty is scaled by sqrt(1 / (period switch_penalty_rate))
+/// when switch_penalty_rate is given.
 SegmentationSettings at_sample_period(const SegmentationSettings& settings, double period);
+
+/// True when `settings` hold anything at_sample_period resolves.
+bool needs_sample_period(const SegmentationSettings& settings);
 
 /// The paper's window (30 samples at 50 Hz), which is fitted at every start.
 inline constexpr std::size_t kPaperWindowSamples = 30;

@@ -104,6 +104,13 @@ struct SegmentationSettings {
   std::size_t min_segment_samples = 10;       ///< no run of a state is shorter, >= 1
   std::optional<double> min_segment_seconds;  ///< the same in seconds, like window_seconds
   double switch_penalty = 50.0;               ///< log-likelihood cost of a change of state, >= 0
+  /// The rate (Hz) switch_penalty is set for (`switch_penalty_rate`); at
+  /// another rate at_sample_period scales it by sqrt(rate / this). A wrong
+  /// state's run is inserted when the sum of per-sample score differences
+  /// over it beats the penalty, and over a stretch of fixed duration that
+  /// sum wanders by sqrt(samples): a fixed penalty lets spurious runs in at
+  /// high rates (docs/segmentation.md). nullopt: used as given.
+  std::optional<double> switch_penalty_rate;
   double outlier_scale = 3.0;       ///< spread of unexplained residuals in noise stds, > 1
   double residual_cap = 25.0;       ///< cap on a row's squared normalised residual, > 0
   std::size_t max_iterations = 10;  ///< segmentation-estimation rounds, >= 1
