@@ -17,7 +17,7 @@ target_include_directories(contactid_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(contactid_core
   PUBLIC contactid_plugin_api Eigen3::Eigen
-  PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE Ceres::ceres yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 contactid_warnings(contactid_core)
 # Installed as contactid::plugin_api and contactid::core (cmake/ContactidInstall.cmake).
 # Consumers need C++20 for the headers (std::span); the libraries find each

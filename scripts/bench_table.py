@@ -15,7 +15,7 @@ TEN_MINUTES_AT_1KHZ = 600_000  # samples
 
 # scripts/bench's groups, in the order the table lists them.
 GROUPS = ["engine", "likelihood", "csv", "pipeline_2", "pipeline_10", "pipeline_40", "stream",
-          "refine", "scaling"]
+          "refine", "scaling", "threads"]
 
 
 def load(folder):
@@ -105,6 +105,17 @@ def main(folder):
     for n in [n for n in runs if "Scaling" in n]:
         print(f"  {n}: per-sample cost, long over short log: {runs[n]['long_over_short']:.2f}x "
               "(1.00 = linear)")
+
+    threads = sorted((b for n, b in runs.items() if n.startswith("BM_PipelineThreads/")),
+                     key=lambda b: b.get("samples", 0))
+    if threads:
+        print("\nwhole pipeline with 1 and 2 threads, wall time, same process")
+        for b in threads:
+            if b.get("error_occurred"):
+                print(f"  {b['name']}: FAILED: {b.get('error_message', '')}")
+                continue
+            print(f"  {b['samples']:>8,.0f} samples: {b['one_thread_s']:7.2f} s -> "
+                  f"{b['two_threads_s']:7.2f} s ({b['speedup']:.2f}x), results identical")
 
     csv = runs.get("BM_ParsePoseCsv", {}).get("bytes_per_second", math.nan) / 1e6
     print("\nissue 5 targets")

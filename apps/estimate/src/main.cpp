@@ -46,6 +46,7 @@ struct Options {
   bool stream = false;    ///< --stream: poses from stdin, JSON lines out (docs/streaming.md)
   std::string prior;      ///< with --stream: RESULT.json of an offline run
   std::size_t every = 1;  ///< with --stream: a line every Nth sample
+  unsigned threads = 0;   ///< for the file mode's scoring and estimation; 0 = every core
 };
 
 /// The joint-input summary in RESULT.json (key "robot").
@@ -189,7 +190,8 @@ int run(const Options& opt) {
     task.segmentation = at_sample_period(task.segmentation, period);
     std::cout << describe_durations(task.segmentation, period) << '\n';
   }
-  const EstimationOptions options = estimation_options(task);
+  EstimationOptions options = estimation_options(task);
+  options.threads = opt.threads;
 
   EstimationResult result;
   nlohmann::json extra;
@@ -339,7 +341,10 @@ int main(int argc, char** argv) {
       "prior", po::value(&opt.prior),
       "with --stream: RESULT.json of an offline run; its estimates are held while scoring\n"
       "and updated by the stream")("every", po::value(&opt.every),
-                                   "with --stream: a JSON line for every Nth sample only");
+                                   "with --stream: a JSON line for every Nth sample only")(
+      "threads", po::value(&opt.threads),
+      "threads for the segmentation and estimation of file input (default 0: every core);\n"
+      "the results are the same for any number");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <set>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "contactid/errors.hpp"
 #include "contactid/fit/circle_fit.hpp"
+#include "contactid/parallel/parallel_for.hpp"
 #include "derived_rows.hpp"
 
 namespace contactid {
@@ -48,19 +50,38 @@ void offer(EstimationResult& result, const std::string& name, const ParameterEst
   if (it == result.parameters.end() || p.std < it->second.std) result.parameters[name] = p;
 }
 
-void estimate_windows(const Context& ctx, const StateModel& state, const Segment& seg,
-                      std::size_t seg_index, const EstimationOptions& options,
-                      std::vector<WindowEstimate>& out) {
+// The per-window estimates of every state's segments, in state, segment and
+// window order; each window is solved on its own (in parallel).
+void estimate_windows(const Context& ctx, const std::vector<StateModel>& states,
+                      const EstimationOptions& options, EstimationResult& result) {
   const std::size_t W = options.window;
-  if (W == 0 || seg.size() < W) return;
-  for (std::size_t first = seg.first; first + W <= seg.last + 1; first += options.window_stride) {
-    const SegmentPoses sp = segment_poses(ctx, seg, first, W);
-    const LinearSystem sys = build_state_system(state, std::span<const SegmentPoses>(&sp, 1));
+  if (W == 0) return;
+  struct Job {
+    const StateModel* state;
+    std::size_t segment, first;
+  };
+  std::vector<Job> jobs;
+  for (const auto& state : states) {
+    if (state.contacts.empty()) continue;
+    for (std::size_t i = 0; i < result.segments.size(); ++i) {
+      const Segment& seg = result.segments[i];
+      if (seg.state != state.name || seg.size() < W) continue;
+      for (std::size_t first = seg.first; first + W <= seg.last + 1; first += options.window_stride)
+        jobs.push_back(Job{&state, i, first});
+    }
+  }
+  std::vector<WindowEstimate> out(jobs.size());
+  parallel_for(jobs.size(), options.threads, [&](std::size_t j) {
+    const Job& job = jobs[j];
+    const Segment& seg = result.segments[job.segment];
+    const SegmentPoses sp = segment_poses(ctx, seg, job.first, W);
+    const LinearSystem sys = build_state_system(*job.state, std::span<const SegmentPoses>(&sp, 1));
     const Solution sol = solve_system(sys, options.window_solve);
-    WindowEstimate w;
-    w.state = state.name;
-    w.segment = seg_index;
-    w.t_center = 0.5 * (ctx.poses[seg.input][first].t + ctx.poses[seg.input][first + W - 1].t);
+    WindowEstimate& w = out[j];
+    w.state = job.state->name;
+    w.segment = job.segment;
+    w.t_center =
+        0.5 * (ctx.poses[seg.input][job.first].t + ctx.poses[seg.input][job.first + W - 1].t);
     w.identifiable = sol.identifiable;
     w.r2 = sol.r2;
     w.condition_number = sol.condition_number;
@@ -69,15 +90,14 @@ void estimate_windows(const Context& ctx, const StateModel& state, const Segment
       w.value = sol.x;
       w.std = sol.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
     }
-    out.push_back(std::move(w));
-  }
+  });
+  result.windows.insert(result.windows.end(), std::make_move_iterator(out.begin()),
+                        std::make_move_iterator(out.end()));
 }
 
-// Pass 1: the state's unknowns from its own segments alone. `rejection` is
-// set to the violated bound when the state gives no parameter.
-StateEstimate first_pass(const Context& ctx, const StateModel& state, EstimationResult& result,
-                         const EstimationOptions& options, std::vector<SegmentPoses>& parts,
-                         std::string& rejection) {
+// The segments of `state` and their poses, for pass 1.
+StateEstimate state_segments(const Context& ctx, const StateModel& state,
+                             const EstimationResult& result, std::vector<SegmentPoses>& parts) {
   StateEstimate est;
   est.state = state.name;
   for (std::size_t i = 0; i < result.segments.size(); ++i) {
@@ -85,25 +105,27 @@ StateEstimate first_pass(const Context& ctx, const StateModel& state, Estimation
     if (seg.state != state.name) continue;
     est.segments.push_back(i);
     parts.push_back(segment_poses(ctx, seg, seg.first, seg.size()));
-    estimate_windows(ctx, state, seg, i, options, result.windows);
-  }
-  if (parts.empty()) return est;
-  est.solution = solve_system(build_state_system(state, parts), options.solve);
-  est.first_pass = est.solution;
-  if (est.solution.identifiable) {
-    const auto globals = state.global_parameters();
-    for (std::size_t g = 0; g < globals.size(); ++g)
-      if (auto why =
-              implausible(options, globals[g], est.solution.x(static_cast<Eigen::Index>(g)))) {
-        result.notes.push_back("state " + state.name + " gives no parameter: " + *why);
-        rejection = *why;
-        return est;
-      }
-    for (std::size_t g = 0; g < globals.size(); ++g)
-      offer(result, globals[g],
-            {est.solution.x(static_cast<Eigen::Index>(g)), est.solution.std_of(g), state.name});
   }
   return est;
+}
+
+// Pass 1: the state's unknowns from its own segments alone (est.solution,
+// solved by the caller) offered as the parameters' values. `rejection` is
+// set to the violated bound when the state gives no parameter.
+void adopt_first_pass(const StateModel& state, StateEstimate& est, EstimationResult& result,
+                      const EstimationOptions& options, std::string& rejection) {
+  est.first_pass = est.solution;
+  if (!est.solution.identifiable) return;
+  const auto globals = state.global_parameters();
+  for (std::size_t g = 0; g < globals.size(); ++g)
+    if (auto why = implausible(options, globals[g], est.solution.x(static_cast<Eigen::Index>(g)))) {
+      result.notes.push_back("state " + state.name + " gives no parameter: " + *why);
+      rejection = *why;
+      return;
+    }
+  for (std::size_t g = 0; g < globals.size(); ++g)
+    offer(result, globals[g],
+          {est.solution.x(static_cast<Eigen::Index>(g)), est.solution.std_of(g), state.name});
 }
 
 // Covariance of the fixed values, keeping the correlations of values that
@@ -556,12 +578,20 @@ EstimationResult estimate_segments(const std::vector<StateModel>& states,
   std::vector<std::vector<SegmentPoses>> parts(states.size());
   std::vector<std::size_t> index(states.size(), SIZE_MAX);
   std::vector<std::string> rejections(states.size());  // the violated bound, per state
+  std::vector<StateEstimate> first(states.size());
+  for (std::size_t k = 0; k < states.size(); ++k)
+    if (!states[k].contacts.empty()) first[k] = state_segments(ctx, states[k], result, parts[k]);
+  estimate_windows(ctx, states, options, result);
+  // The states' systems are independent: solved in parallel, adopted in order.
+  parallel_for(states.size(), options.threads, [&](std::size_t k) {
+    if (!parts[k].empty())
+      first[k].solution = solve_system(build_state_system(states[k], parts[k]), options.solve);
+  });
   for (std::size_t k = 0; k < states.size(); ++k) {
-    if (states[k].contacts.empty()) continue;
-    StateEstimate est = first_pass(ctx, states[k], result, options, parts[k], rejections[k]);
-    if (parts[k].empty()) continue;
+    if (states[k].contacts.empty() || parts[k].empty()) continue;
+    adopt_first_pass(states[k], first[k], result, options, rejections[k]);
     index[k] = result.states.size();
-    result.states.push_back(std::move(est));
+    result.states.push_back(std::move(first[k]));
   }
   // Pass 2, repeated while it improves a parameter: a state re-estimated
   // with the others' values fixed can determine its own parameters better

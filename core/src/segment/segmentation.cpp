@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "contactid/errors.hpp"
+#include "contactid/parallel/parallel_for.hpp"
 #include "contactid/solve/solve.hpp"
 #include "contactid/task/sample_durations.hpp"
 
@@ -99,13 +100,21 @@ std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
   std::size_t total = 0;
   for (const auto& p : poses) total += p.size();
   const std::size_t W = setup.scores.window;
+  // Every state's proposals first (cheap: one window each), then their
+  // support over the whole log, the costly part, in parallel: each proposal
+  // is scored on its own, and the choice below goes through them in order.
+  struct Proposal {
+    std::size_t state;
+    FixedValues values;
+    double support = 0.0;
+  };
+  std::vector<Proposal> proposals;
   for (std::size_t s = 0; s < setup.states.size(); ++s) {
     const StateModel& state = setup.states[s];
     const auto globals = state.global_parameters();
     if (state.contacts.empty() || globals.empty()) continue;
     const std::size_t stride =
         std::max<std::size_t>({W / 2, 1, total / std::max<std::size_t>(kMaxHypotheses, 1)});
-    double best = 0.0;
     for (std::size_t k = 0; k < poses.size(); ++k) {
       for (std::size_t first = 0; first + W <= poses[k].size(); first += stride) {
         const SegmentPoses part{std::span<const PoseMatrix>(poses[k].data() + first, W), 0};
@@ -122,18 +131,23 @@ std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
           ok = within_bounds(setup.estimation, globals[g], v);
           proposal.values[globals[g]] = v;
         }
-        if (!ok) continue;
-        double support = 0.0;
-        for (const auto& input : poses)
-          for (double v : likelihood_scores(state, input, proposal, noise, setup.scores).score)
-            support += std::max(v, 0.0);
-        if (support > best) {
-          best = support;
-          fixed[s] = proposal;
-        }
+        if (ok) proposals.push_back(Proposal{s, std::move(proposal)});
       }
     }
   }
+  parallel_for(proposals.size(), setup.estimation.threads, [&](std::size_t j) {
+    Proposal& p = proposals[j];
+    for (const auto& input : poses)
+      for (double v :
+           likelihood_scores(setup.states[p.state], input, p.values, noise, setup.scores).score)
+        p.support += std::max(v, 0.0);
+  });
+  std::vector<double> best(setup.states.size(), 0.0);
+  for (auto& p : proposals)
+    if (p.support > best[p.state]) {
+      best[p.state] = p.support;
+      fixed[p.state] = std::move(p.values);
+    }
   return fixed;
 }
 
@@ -194,15 +208,22 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
     std::vector<std::map<std::string, WindowDiagnostics>> windows(poses.size());
     std::vector<Eigen::MatrixXd> round_scores(poses.size());
     SegmentationIteration it;
+    // Every input's and state's scores are independent of the others'.
+    std::vector<StateScores> scored(poses.size() * S);
+    parallel_for(scored.size(), setup.estimation.threads, [&](std::size_t j) {
+      const std::size_t k = j / S, s = j % S;
+      const StateModel& state = setup.states[s];
+      if (state.contacts.empty()) return;  // free: the reference, score 0
+      scored[j] = paper ? paper_scores(state, poses[k], setup.scores)
+                        : likelihood_scores(state, poses[k], fixed[s], out.noise, setup.scores);
+    });
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const auto n = static_cast<Eigen::Index>(poses[k].size());
       Eigen::MatrixXd scores = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(S));
       for (std::size_t s = 0; s < S; ++s) {
         const StateModel& state = setup.states[s];
-        if (state.contacts.empty()) continue;  // free: the reference, score 0
-        StateScores sc =
-            paper ? paper_scores(state, poses[k], setup.scores)
-                  : likelihood_scores(state, poses[k], fixed[s], out.noise, setup.scores);
+        if (state.contacts.empty()) continue;
+        StateScores& sc = scored[k * S + s];
         scores.col(static_cast<Eigen::Index>(s)) =
             Eigen::Map<const Eigen::VectorXd>(sc.score.data(), n);
         windows[k][state.name] = std::move(sc.windows);

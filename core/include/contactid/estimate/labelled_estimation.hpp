@@ -29,6 +29,9 @@ struct EstimationOptions {
   /// evidently not the contact it claims), and a derived value outside them
   /// is not used; each case is a note.
   std::map<std::string, std::pair<double, double>> bounds;
+  /// Threads for the states' first passes and the per-window estimates
+  /// (parallel_for: 0 = every core); the result is the same for any number.
+  unsigned threads = 1;
 };
 
 /// True when `value` is finite and within the bounds of `name` (if it has any).

@@ -31,7 +31,8 @@ struct SegmentationSetup {
   SegmentationMethod method = SegmentationMethod::likelihood;
   std::size_t max_iterations = 10;
   std::optional<PoseNoise> noise;  ///< configured; estimated from the data when absent
-  EstimationOptions estimation;    ///< for the estimates inside the loop and the final one
+  EstimationOptions estimation;    ///< for the estimates inside the loop and the final one;
+                                   ///< its `threads` also run the scoring
 };
 
 /// The setup a task config asks for, with its bound states.

@@ -1,0 +1,1 @@
+contactid_test(NAME test_parallel SOURCES parallel_for_test.cpp LIBRARIES contactid_core)
