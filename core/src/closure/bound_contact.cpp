@@ -54,8 +54,14 @@ BoundContact bind_contact(std::string name, std::shared_ptr<const ContactModel> 
 
 namespace {
 
+// Directions of a contact's free coordinates in the world: bind_contact
+// leaves at most two, but a BoundContact assembled by hand may hold up to
+// every coordinate.
+using FreeDirections =
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxContactColumns>;
+
 // Orthonormal basis of the complement of span(F), continuous in F (see header).
-int null_space_basis(const Eigen::Matrix<double, 3, Eigen::Dynamic>& F, Eigen::Matrix3d& N) {
+int null_space_basis(const FreeDirections& F, Eigen::Matrix3d& N) {
   const auto k = F.cols();
   if (k == 0) {
     N.setIdentity();
@@ -80,10 +86,16 @@ int null_space_basis(const Eigen::Matrix<double, 3, Eigen::Dynamic>& F, Eigen::M
 // The buffers describe() fills, each followed by a guard of sentinel values,
 // so that a plugin writing more rows or columns than its descriptor declares
 // overwrites a guard (and is reported) instead of a neighbouring buffer, which
-// would give wrong rows silently, or the stack.
+// would give wrong rows silently, or the stack. Only the buffers for the
+// descriptor's P and K and their guards are prepared and checked, not the
+// whole storage (sized for the largest P and K): this runs once per contact
+// and pose, and filling and scanning all of it was most of contact_rows'
+// time. An overrun runs through the guard right after its buffer, so it is
+// still caught; the storage beyond the last guard only keeps a plugin that
+// writes further still off the stack.
 class DescribeBuffers {
  public:
-  static constexpr int kMaxColumns = 16;
+  static constexpr int kMaxColumns = kMaxContactColumns;
 
   DescribeBuffers(int P, int K) {
     const int sizes[kSections] = {3, 3 * P, 3, 3 * P, 3 * K};
@@ -92,11 +104,11 @@ class DescribeBuffers {
       begin_[i] = at;
       end_[i] = at + sizes[i];
       at = end_[i] + kGuard;
-    }
-    // Everything after the last buffer is guard too; the buffers arrive zeroed.
-    std::fill(storage_.begin(), storage_.end(), std::bit_cast<double>(kSentinel));
-    for (int i = 0; i < kSections; ++i)
+      // The buffers arrive zeroed.
       std::fill(storage_.begin() + begin_[i], storage_.begin() + end_[i], 0.0);
+      std::fill(storage_.begin() + end_[i], storage_.begin() + at,
+                std::bit_cast<double>(kSentinel));
+    }
   }
 
   ContactPointAffine affine() {
@@ -105,11 +117,9 @@ class DescribeBuffers {
 
   /// The name of the first buffer whose guard was written, or nullptr.
   const char* overrun() const {
-    for (int i = 0; i < kSections; ++i) {
-      const int guard_end = i + 1 < kSections ? begin_[i + 1] : static_cast<int>(storage_.size());
-      for (int j = end_[i]; j < guard_end; ++j)
+    for (int i = 0; i < kSections; ++i)
+      for (int j = end_[i]; j < end_[i] + kGuard; ++j)
         if (std::bit_cast<std::uint64_t>(storage_[j]) != kSentinel) return kNames[i];
-    }
     return nullptr;
   }
 
@@ -132,6 +142,7 @@ class DescribeBuffers {
 
   double* section(int i) { return storage_.data() + begin_[i]; }
 
+  // Left uninitialised: the constructor prepares the part P and K use.
   std::array<double, 6 + 9 * kMaxColumns + 2 * kSections * kGuard> storage_;
   int begin_[kSections] = {};
   int end_[kSections] = {};
@@ -163,9 +174,10 @@ void contact_rows(const BoundContact& contact, const PoseMatrix& pose, ContactRo
   const auto& d = contact.descriptor();
   const int P = static_cast<int>(d.parameter_count);
   const int K = static_cast<int>(d.coordinate_count);
-  if (P > DescribeBuffers::kMaxColumns || K > DescribeBuffers::kMaxColumns)
+  if (P > kMaxContactColumns || K > kMaxContactColumns)
     throw PluginError(std::string("plugin '") + d.name +
-                      "' declares too many parameters or coordinates (max 16)");
+                      "' declares too many parameters or coordinates (max " +
+                      std::to_string(kMaxContactColumns) + ")");
   rows.count = 0;
   if (pose.excluded) return;
   DescribeBuffers buffers(P, K);
@@ -190,24 +202,29 @@ void contact_rows(const BoundContact& contact, const PoseMatrix& pose, ContactRo
     return d.coordinates[j].side == Side::object ? Eigen::Vector3d(R * G.col(j))
                                                  : Eigen::Vector3d(-G.col(j));
   };
-  Eigen::Matrix<double, 3, Eigen::Dynamic> F(3, contact.free_coordinates.size());
-  for (std::size_t i = 0; i < contact.free_coordinates.size(); ++i)
-    F.col(i) = in_world(contact.free_coordinates[i]);
+  const auto free_count = static_cast<Eigen::Index>(contact.free_coordinates.size());
+  FreeDirections F(3, free_count);
+  for (Eigen::Index i = 0; i < free_count; ++i)
+    F.col(i) = in_world(contact.free_coordinates[static_cast<std::size_t>(i)]);
   Eigen::Matrix3d N;
   const int m = null_space_basis(F, N);
   if (m <= 0) return;  // degenerate free directions at this pose: no information
 
+  // No temporaries (each would be a heap block of dynamic size): the product
+  // goes straight into its place, then B_w is subtracted, the same two
+  // roundings per element as R * B_g - B_w.
   const int kc = static_cast<int>(contact.constant_coordinates.size());
-  Eigen::Matrix<double, 3, Eigen::Dynamic> full(3, P + kc);
-  full.leftCols(P) = R * B_g - B_w;
+  ContactRows::Matrix full(3, P + kc);
+  full.leftCols(P).noalias() = R * B_g;
+  full.leftCols(P) -= B_w;
   for (int i = 0; i < kc; ++i) full.col(P + i) = in_world(contact.constant_coordinates[i]);
   const Eigen::Vector3d rhs = c_w - R * c_g - p;
 
   rows.a.resize(3, P + kc);
   rows.a.setZero();
-  rows.a.topRows(m) = N.leftCols(m).transpose() * full;
+  rows.a.topRows(m).noalias() = N.leftCols(m).transpose() * full;
   rows.b.setZero();
-  rows.b.head(m) = N.leftCols(m).transpose() * rhs;
+  rows.b.head(m).noalias() = N.leftCols(m).transpose() * rhs;
   rows.count = m;
 }
 

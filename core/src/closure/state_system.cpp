@@ -33,6 +33,42 @@ StateLayout state_layout(const StateModel& state, std::size_t segments) {
   return StateLayout{state.global_parameters(), state.local_unknowns(), segments};
 }
 
+namespace {
+
+// One contact's rows at every pose of a segment: the counts, and the 3 x
+// width blocks of a and 3-vectors of b one after another (width: the
+// contact's parameters and constant coordinates). Rows past a pose's count
+// are not read.
+struct ContactRowsAlong {
+  Eigen::Index width = 0;
+  std::vector<int> count;
+  std::vector<double> a_data;
+  std::vector<double> b;
+
+  void fill(const BoundContact& contact, std::span<const PoseMatrix> poses, ContactRows& scratch) {
+    width =
+        static_cast<Eigen::Index>(contact.parameters.size() + contact.constant_coordinates.size());
+    const std::size_t block = 3 * static_cast<std::size_t>(width);
+    count.assign(poses.size(), 0);
+    a_data.resize(poses.size() * block);
+    b.resize(3 * poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      contact_rows(contact, poses[i], scratch);
+      count[i] = scratch.count;
+      if (scratch.count == 0) continue;
+      Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(a_data.data() + i * block, 3, width) =
+          scratch.a;
+      Eigen::Map<Eigen::Vector3d>(b.data() + 3 * i) = scratch.b;
+    }
+  }
+
+  Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> a(std::size_t i) const {
+    return {a_data.data() + i * 3 * static_cast<std::size_t>(width), 3, width};
+  }
+};
+
+}  // namespace
+
 LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments) {
   const StateLayout layout = state_layout(state, segments.size());
   // Column of each contact's parameter and of each of its constant coordinates.
@@ -60,44 +96,47 @@ LinearSystem build_state_system(const StateModel& state, std::span<const Segment
   sys.row_sample.reserve(max_rows);
 
   sys.Z = Eigen::MatrixXd::Zero(sys.A.rows(), sys.A.cols());
+  // Every sample's rows first, so that each row's instrument can be made
+  // from the same rows of the samples before and after it; each contact's
+  // rows of a segment in one block (a heap block per sample cost more than
+  // the rows), reused from segment to segment.
+  std::vector<ContactRowsAlong> rows(state.contacts.size());
+  ContactRows scratch;
   Eigen::Index row = 0;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const auto& seg = segments[s];
-    // Every sample's rows first, so that each row's instrument can be made
-    // from the same rows of the samples before and after it.
-    std::vector<std::vector<ContactRows>> rows(state.contacts.size(),
-                                               std::vector<ContactRows>(seg.poses.size()));
     for (std::size_t c = 0; c < state.contacts.size(); ++c)
-      for (std::size_t i = 0; i < seg.poses.size(); ++i)
-        contact_rows(state.contacts[c], seg.poses[i], rows[c][i]);
+      rows[c].fill(state.contacts[c], seg.poses, scratch);
     for (std::size_t i = 0; i < seg.poses.size(); ++i) {
       for (std::size_t c = 0; c < state.contacts.size(); ++c) {
         const auto& contact = state.contacts[c];
-        const ContactRows& own = rows[c][i];
-        const ContactRows* before =
-            i > 0 && rows[c][i - 1].count == own.count ? &rows[c][i - 1] : nullptr;
-        const ContactRows* after = i + 1 < seg.poses.size() && rows[c][i + 1].count == own.count
-                                       ? &rows[c][i + 1]
-                                       : nullptr;
+        const ContactRowsAlong& along = rows[c];
+        const int count = along.count[i];
+        const bool before = i > 0 && along.count[i - 1] == count;
+        const bool after = i + 1 < seg.poses.size() && along.count[i + 1] == count;
+        const auto own = along.a(i);
         const std::size_t P = contact.parameters.size();
-        for (int r = 0; r < own.count; ++r, ++row) {
-          Eigen::RowVectorXd z = own.a.row(r);
-          if (before && after)
-            z = 0.5 * (before->a.row(r) + after->a.row(r));
-          else if (before)
-            z = before->a.row(r);
-          else if (after)
-            z = after->a.row(r);
+        for (int r = 0; r < count; ++r, ++row) {
+          // The row's instrument: the mean of the same row before and after,
+          // or the one neighbour there is, or the row itself.
+          auto z = [&](Eigen::Index j) {
+            if (before && after) return 0.5 * (along.a(i - 1)(r, j) + along.a(i + 1)(r, j));
+            if (before) return along.a(i - 1)(r, j);
+            if (after) return along.a(i + 1)(r, j);
+            return own(r, j);
+          };
           for (std::size_t j = 0; j < P; ++j) {
-            sys.A(row, param_col[c][j]) += own.a(r, j);
-            sys.Z(row, param_col[c][j]) += z(j);
+            const auto jj = static_cast<Eigen::Index>(j);
+            sys.A(row, param_col[c][j]) += own(r, jj);
+            sys.Z(row, param_col[c][j]) += z(jj);
           }
           for (std::size_t j = 0; j < contact.constant_coordinates.size(); ++j) {
             const auto col = layout.local_column(s, local_offset[c] + j);
-            sys.A(row, col) = own.a(r, P + j);
-            sys.Z(row, col) = z(P + j);
+            const auto jj = static_cast<Eigen::Index>(P + j);
+            sys.A(row, col) = own(r, jj);
+            sys.Z(row, col) = z(jj);
           }
-          sys.b(row) = own.b(r);
+          sys.b(row) = along.b[3 * i + static_cast<std::size_t>(r)];
           sys.row_kind.push_back(static_cast<int>(c * 3 + r));
           sys.row_sample.push_back(static_cast<int>(seg.first_sample_id + i));
         }

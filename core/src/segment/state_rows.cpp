@@ -14,11 +14,6 @@ constexpr double kRotationStep = 1e-7;  // rad
 // relative while the fourth-order term stays near 1e-9.
 constexpr double kCurvatureStep = 1e-4;  // rad
 
-LinearSystem rows_at(const StateModel& state, const PoseMatrix& pose) {
-  const SegmentPoses one{std::span<const PoseMatrix>(&pose, 1), 0};
-  return build_state_system(state, std::span<const SegmentPoses>(&one, 1));
-}
-
 PoseMatrix perturbed(const PoseMatrix& pose, int axis, bool rotate, double step) {
   PoseMatrix out = pose;
   if (!rotate) {
@@ -45,22 +40,19 @@ PoseMatrix moved_along(const PoseMatrix& pose, const Eigen::Matrix<double, 6, 1>
   return out;
 }
 
-// The state's rows at one pose from its contacts' rows there, laid out as
-// build_state_system lays out one sample (contacts in order, each contact's
-// rows in order, parameters added onto zero, constants assigned), so that the
-// values are the same to the bit. `moved` < 0: the rows at the pose itself.
-void stack_contact_rows(const StateColumns& columns,
-                        std::span<const ContactSensitivity* const> contacts, int moved,
-                        Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+// The state's rows at one pose from its contacts' rows there (rows_of(c) for
+// the state's contacts[c]), laid out as build_state_system lays out one
+// sample (contacts in order, each contact's rows in order, parameters added
+// onto zero, constants assigned), so that the values are the same to the bit.
+template <class RowsOf>
+void stack_rows(const StateColumns& columns, std::size_t contacts, RowsOf rows_of,
+                Eigen::MatrixXd& A, Eigen::VectorXd& b) {
   Eigen::Index m = 0;
-  auto rows_of = [&](std::size_t c) -> const ContactRows& {
-    return moved < 0 ? contacts[c]->at : contacts[c]->moved[static_cast<std::size_t>(moved)];
-  };
-  for (std::size_t c = 0; c < contacts.size(); ++c) m += rows_of(c).count;
-  A.setZero(m, static_cast<Eigen::Index>(columns.unknowns.size()));
+  for (std::size_t c = 0; c < contacts; ++c) m += rows_of(c).count;
+  A.setZero(m, columns.unknown_count);
   b.resize(m);
   Eigen::Index row = 0;
-  for (std::size_t c = 0; c < contacts.size(); ++c) {
+  for (std::size_t c = 0; c < contacts; ++c) {
     const ContactRows& own = rows_of(c);
     const std::vector<Eigen::Index>& cols = columns.contact_columns[c];
     const std::size_t P = columns.parameter_count[c];
@@ -71,6 +63,70 @@ void stack_contact_rows(const StateColumns& columns,
       b(row) = own.b(r);
     }
   }
+}
+
+// stack_rows of the contacts' sensitivities: `moved` < 0 the rows at the
+// pose itself, otherwise those at the pose moved along axis `moved`.
+void stack_contact_rows(const StateColumns& columns,
+                        std::span<const ContactSensitivity* const> contacts, int moved,
+                        Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  stack_rows(
+      columns, contacts.size(),
+      [&](std::size_t c) -> const ContactRows& {
+        return moved < 0 ? contacts[c]->at : contacts[c]->moved[static_cast<std::size_t>(moved)];
+      },
+      A, b);
+}
+
+// build_state_system's A and b for the state at one pose, into A and b.
+void rows_at(const StateModel& state, const StateColumns& columns, const PoseMatrix& pose,
+             std::vector<ContactRows>& scratch, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  scratch.resize(state.contacts.size());
+  for (std::size_t c = 0; c < state.contacts.size(); ++c)
+    contact_rows(state.contacts[c], pose, scratch[c]);
+  stack_rows(
+      columns, scratch.size(), [&](std::size_t c) -> const ContactRows& { return scratch[c]; }, A,
+      b);
+}
+
+// state_columns without the names: the globals in first-use order (as
+// StateModel::global_parameters), then each contact's constants (as
+// state_layout(state, 1).local_column). Per-sample callers that need no
+// names use it; building the name strings cost more than the rows.
+StateColumns column_indices(const StateModel& state) {
+  StateColumns out;
+  std::vector<const std::string*> globals;
+  for (const auto& contact : state.contacts) {
+    std::vector<Eigen::Index> cols;
+    for (const auto& p : contact.parameters) {
+      const auto at = std::find_if(globals.begin(), globals.end(),
+                                   [&](const std::string* g) { return *g == p; });
+      cols.push_back(static_cast<Eigen::Index>(at - globals.begin()));
+      if (at == globals.end()) globals.push_back(&p);
+    }
+    out.contact_columns.push_back(std::move(cols));
+    out.parameter_count.push_back(contact.parameters.size());
+  }
+  auto local = static_cast<Eigen::Index>(globals.size());
+  for (std::size_t c = 0; c < state.contacts.size(); ++c)
+    for (std::size_t j = 0; j < state.contacts[c].constant_coordinates.size(); ++j)
+      out.contact_columns[c].push_back(local++);
+  out.unknown_count = local;
+  return out;
+}
+
+// pose_sensitive_rows' A, b, dA, db and valid, without names, kinds or
+// instruments.
+void sensitive_rows_only(const StateModel& state, const StateColumns& columns,
+                         const PoseMatrix& pose, std::vector<ContactSensitivity>& sensitivities,
+                         PoseSensitiveRows& out) {
+  sensitivities.resize(state.contacts.size());
+  std::vector<const ContactSensitivity*> contacts(state.contacts.size());
+  for (std::size_t c = 0; c < state.contacts.size(); ++c) {
+    contact_sensitivity(state.contacts[c], pose, sensitivities[c]);
+    contacts[c] = &sensitivities[c];
+  }
+  assemble_pose_sensitive_rows(columns, contacts, out);
 }
 
 }  // namespace
@@ -92,14 +148,9 @@ StateRows state_rows(const StateModel& state, std::span<const PoseMatrix> poses)
 
 PoseSensitiveRows pose_sensitive_rows(const StateModel& state, const PoseMatrix& pose) {
   const StateColumns columns = state_columns(state);
-  std::vector<ContactSensitivity> sensitivities(state.contacts.size());
-  std::vector<const ContactSensitivity*> contacts(state.contacts.size());
-  for (std::size_t c = 0; c < state.contacts.size(); ++c) {
-    contact_sensitivity(state.contacts[c], pose, sensitivities[c]);
-    contacts[c] = &sensitivities[c];
-  }
+  std::vector<ContactSensitivity> sensitivities;
   PoseSensitiveRows out;
-  assemble_pose_sensitive_rows(columns, contacts, out);
+  sensitive_rows_only(state, columns, pose, sensitivities, out);
   // The rest of build_state_system's system for one sample: one pose has no
   // neighbours, so each row's instrument is the row itself.
   out.rows.unknowns = columns.unknowns;
@@ -124,21 +175,8 @@ void contact_sensitivity(const BoundContact& contact, const PoseMatrix& pose,
 }
 
 StateColumns state_columns(const StateModel& state) {
-  const StateLayout layout = state_layout(state, 1);
-  StateColumns out;
-  out.unknowns = layout.names();
-  std::size_t offset = 0;  // of the contact's first constant among the locals
-  for (const auto& contact : state.contacts) {
-    std::vector<Eigen::Index> cols;
-    for (const auto& p : contact.parameters)
-      cols.push_back(static_cast<Eigen::Index>(
-          std::find(layout.globals.begin(), layout.globals.end(), p) - layout.globals.begin()));
-    for (std::size_t j = 0; j < contact.constant_coordinates.size(); ++j)
-      cols.push_back(static_cast<Eigen::Index>(layout.local_column(0, offset + j)));
-    offset += contact.constant_coordinates.size();
-    out.contact_columns.push_back(std::move(cols));
-    out.parameter_count.push_back(contact.parameters.size());
-  }
+  StateColumns out = column_indices(state);
+  out.unknowns = state_layout(state, 1).names();
   return out;
 }
 
@@ -168,21 +206,26 @@ void assemble_pose_sensitive_rows(const StateColumns& columns,
 RowNoiseShift pose_noise_shift(const StateModel& state, const PoseMatrix& pose,
                                const Eigen::Matrix<double, 6, 6>& factor) {
   RowNoiseShift out;
-  const LinearSystem base = rows_at(state, pose);
-  if (base.rows() == 0) return out;
-  out.A = Eigen::MatrixXd::Zero(base.rows(), base.cols());
-  out.b = Eigen::VectorXd::Zero(base.rows());
+  // The rows without names, kinds or instruments (only A and b are used).
+  const StateColumns columns = column_indices(state);
+  std::vector<ContactRows> scratch;
+  Eigen::MatrixXd base_A, plus_A, minus_A;
+  Eigen::VectorXd base_b, plus_b, minus_b;
+  rows_at(state, columns, pose, scratch, base_A, base_b);
+  if (base_A.rows() == 0) return out;
+  out.A = Eigen::MatrixXd::Zero(base_A.rows(), base_A.cols());
+  out.b = Eigen::VectorXd::Zero(base_A.rows());
   for (int j = 0; j < 6; ++j) {
     const double length = factor.col(j).norm();
     if (!(length > 0.0)) continue;
     // A unit step along the direction, scaled back by its length squared.
     const Eigen::Matrix<double, 6, 1> step = kCurvatureStep * factor.col(j) / length;
-    const LinearSystem plus = rows_at(state, moved_along(pose, step));
-    const LinearSystem minus = rows_at(state, moved_along(pose, -step));
-    if (plus.rows() != base.rows() || minus.rows() != base.rows()) return out;
+    rows_at(state, columns, moved_along(pose, step), scratch, plus_A, plus_b);
+    rows_at(state, columns, moved_along(pose, -step), scratch, minus_A, minus_b);
+    if (plus_A.rows() != base_A.rows() || minus_A.rows() != base_A.rows()) return out;
     const double weight = 0.5 * length * length / (kCurvatureStep * kCurvatureStep);
-    out.A += weight * (plus.A - 2.0 * base.A + minus.A);
-    out.b += weight * (plus.b - 2.0 * base.b + minus.b);
+    out.A += weight * (plus_A - 2.0 * base_A + minus_A);
+    out.b += weight * (plus_b - 2.0 * base_b + minus_b);
   }
   out.valid = true;
   return out;
@@ -191,7 +234,10 @@ RowNoiseShift pose_noise_shift(const StateModel& state, const PoseMatrix& pose,
 Eigen::MatrixXd residual_covariance(const StateModel& state, const PoseMatrix& pose,
                                     const Eigen::VectorXd& y, const PoseNoise& noise,
                                     Eigen::Index rows) {
-  const PoseSensitiveRows sens = pose_sensitive_rows(state, pose);
+  // Only A, b and their derivatives are read: no names, kinds or instruments.
+  std::vector<ContactSensitivity> sensitivities;
+  PoseSensitiveRows sens;
+  sensitive_rows_only(state, column_indices(state), pose, sensitivities, sens);
   Eigen::MatrixXd J, C;
   residual_covariance_of(sens, y, noise, rows, J, C);
   return C;

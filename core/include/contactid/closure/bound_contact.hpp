@@ -35,11 +35,21 @@ struct BoundContact {
 BoundContact bind_contact(std::string name, std::shared_ptr<const ContactModel> model,
                           std::shared_ptr<const MotionConstraint> motion);
 
+/// The most parameters, and the most coordinates, a contact model may
+/// declare (contact_rows throws PluginError for more).
+inline constexpr int kMaxContactColumns = 16;
+
 /// The rows one contact gives at one pose, on the columns
 /// [model parameters..., constant coordinates...]:  a * y = b.
 struct ContactRows {
+  /// At most kMaxContactColumns parameters plus as many constant coordinates.
+  static constexpr int kMaxColumns = 2 * kMaxContactColumns;
+  /// Storage inside the struct, bounded by kMaxColumns: contact_rows runs
+  /// millions of times a run, and a heap block per call was a tenth of it.
+  using Matrix = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxColumns>;
+
   int count = 0;  ///< 0 where the model is undefined at this pose
-  Eigen::Matrix<double, 3, Eigen::Dynamic> a;
+  Matrix a;       ///< 3 x (P + constant coordinates), rows past `count` zero; stale when count is 0
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
 };
 

@@ -61,6 +61,8 @@ void contact_sensitivity(const BoundContact& contact, const PoseMatrix& pose,
 /// pose's rows cost more than the plugins' work).
 struct StateColumns {
   std::vector<std::string> unknowns;  ///< state_layout(state, 1).names()
+  /// The number of unknowns, also where the names are not made.
+  Eigen::Index unknown_count = 0;
   /// Per contact: its parameters' columns, then its constant coordinates'
   /// columns, in the order of ContactRows::a.
   std::vector<std::vector<Eigen::Index>> contact_columns;
