@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "contactid/task/sample_durations.hpp"
+
 namespace contactid {
 
 Estimator to_estimator(FitMethod m) {
@@ -31,6 +33,10 @@ EstimationOptions estimation_options(const TaskConfig& task) {
   o.window_solve = o.solve;
   o.window_solve.estimator = to_estimator(task.segmentation.estimator);
   o.window = task.segmentation.window;
+  // The report's per-window estimates at the scoring's stride: windows a
+  // sample apart are nearly the same fit, and at 1 kHz every start made this
+  // a third of the whole run (O(n W) rows) and RESULT.json 10,000 windows long.
+  o.window_stride = window_stride_of(task.segmentation);
   if (task.estimation.circle_fit) {
     o.point_label = task.estimation.circle_fit->point_label;
     o.circle_center_x = task.estimation.circle_fit->center_x;

@@ -3,6 +3,7 @@
 // other durations are.
 #include <gtest/gtest.h>
 
+#include "contactid/estimate/task_options.hpp"
 #include "contactid/task/sample_durations.hpp"
 #include "task_test_util.hpp"
 
@@ -98,6 +99,21 @@ TEST(TaskStride, InSamplesAndInSecondsIsAnError) {
   EXPECT_EQ(test::problem_count(f->what), 1u) << f->what;
   EXPECT_EQ(f->line, line_with(text, "window_stride_seconds: 0.02"));
   EXPECT_EQ(f->file, test::kSource);
+}
+
+// The per-window estimates of RESULT.json's `windows` are made at the
+// scoring's stride, window and stride resolved at the rate first.
+TEST(TaskStride, TheReportsWindowEstimatesTakeTheStride) {
+  const TaskConfig example = parse_task_config(example_text(), "x.yaml");
+  EXPECT_EQ(estimation_options(example).window, 30u);
+  EXPECT_EQ(estimation_options(example).window_stride, 1u);
+  TaskConfig fast =
+      parse_task_config(replaced(example_text(), "window: 30", "window_seconds: 0.6"), "x.yaml");
+  fast.segmentation = at_sample_period(fast.segmentation, 0.001);
+  EXPECT_EQ(estimation_options(fast).window, 600u);
+  EXPECT_EQ(estimation_options(fast).window_stride, 20u);
+  const TaskConfig given = parse_task_config(with_stride("window_stride: 4"), "x.yaml");
+  EXPECT_EQ(estimation_options(given).window_stride, 4u);
 }
 
 }  // namespace
