@@ -27,5 +27,5 @@ if(plugin_targets)
 endif()
 add_test(NAME Bench.EveryBenchmarkRunsToTheEnd
   COMMAND contactid_bench
-    "--benchmark_filter=BM_Engine|BM_Network|BM_Likelihood|BM_ParsePoseCsv|BM_Pipeline/2/|BM_PipelineScaling/1/2/|BM_EstimateScaling/1/2$|BM_StreamLatency|BM_TwoPass/3|BM_Refine/3"
+    "--benchmark_filter=BM_Engine|BM_Network|BM_Likelihood|BM_ParsePoseCsv|BM_Pipeline/2/|BM_PipelineThreads/50/|BM_PipelineScaling/1/2/|BM_EstimateScaling/1/2$|BM_StreamLatency|BM_TwoPass/3|BM_Refine/3"
     --benchmark_min_time=0.01)
