@@ -64,7 +64,8 @@ void forward_next(std::span<const double> previous, std::span<const double> scor
   }
 }
 
-Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network) {
+Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network,
+                                 std::size_t max_stored) {
   const std::size_t S = network.states.size();
   const auto n = static_cast<std::size_t>(scores.rows());
   if (n == 0) return {};
@@ -72,29 +73,62 @@ Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNet
   const std::size_t m = std::clamp<std::size_t>(network.min_duration, 1, n);
   auto at = [m](std::size_t s, std::size_t k) { return s * m + k; };
   const std::size_t X = S * m;
-  // alpha[i * X + x]: log of the summed weight of the valid prefixes ending
-  // in sub-state x at i, the emission of i included. beta (of the valid
-  // suffixes after i) is kept for one sample at a time: the marginals are
-  // taken on the way back, so memory is one alpha per sample and sub-state.
-  std::vector<double> alpha(n * X, kImpossible);
+  // alpha at sample i: log of the summed weight of the valid prefixes ending
+  // in each sub-state at i, the emission of i included. beta (of the valid
+  // suffixes after i) is kept for one sample at a time and the marginals are
+  // taken on the way back, so alpha is needed backwards, sample by sample.
+  // Kept for every sample that is n X values: 80 MB for 10 s at 1 kHz with
+  // a 0.2 s minimum run (X = 5 x 200), 4.8 GB for 10 minutes. Beyond
+  // max_stored values, alpha is kept only at every B-th sample (the
+  // checkpoints) and each block of B is computed again from its checkpoint
+  // when the backward pass reaches it: about 2 sqrt(n) X values for one more
+  // forward pass, and the same values to the bit (the same recursion from
+  // the same inputs).
+  const auto root = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const std::size_t block = n * X <= max_stored ? n : std::max<std::size_t>(root, 1);
+  const std::size_t blocks = (n + block - 1) / block;
+  std::vector<double> checkpoint(blocks * X);
+  std::vector<double> alpha(block * X, kImpossible);  // the block being read back
   std::vector<double> row(S);
   auto row_of = [&](std::size_t i) {
     for (std::size_t s = 0; s < S; ++s)
       row[s] = scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(s));
     return std::span<const double>(row);
   };
-  forward_first(row_of(0), network, m, std::span<double>(alpha.data(), X));
-  for (std::size_t i = 1; i < n; ++i)
-    forward_next(std::span<const double>(&alpha[(i - 1) * X], X), row_of(i), network, m,
-                 std::span<double>(&alpha[i * X], X));
+  // alpha of samples [first, last) into `alpha`, from the checkpoint of first.
+  auto forward_block = [&](std::size_t b) {
+    const std::size_t first = b * block, last = std::min(n, first + block);
+    std::copy_n(&checkpoint[b * X], X, alpha.begin());
+    for (std::size_t i = first + 1; i < last; ++i)
+      forward_next(std::span<const double>(&alpha[(i - 1 - first) * X], X), row_of(i), network, m,
+                   std::span<double>(&alpha[(i - first) * X], X));
+  };
+  forward_first(row_of(0), network, m, std::span<double>(checkpoint.data(), X));
+  std::size_t loaded = blocks;  // the block whose alpha is in `alpha`
+  if (blocks == 1) {
+    forward_block(0);  // everything kept: the one forward pass
+    loaded = 0;
+  } else {
+    std::vector<double> here(checkpoint.begin(), checkpoint.begin() + X), next(X);
+    for (std::size_t i = 1; i < n; ++i) {
+      forward_next(here, row_of(i), network, m, next);
+      std::swap(here, next);
+      if (i % block == 0) std::copy(here.begin(), here.end(), &checkpoint[(i / block) * X]);
+    }
+  }
   Eigen::MatrixXd out =
       Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(S));
   auto take_marginals = [&](std::size_t i, const std::vector<double>& beta) {
+    if (i / block != loaded) {
+      loaded = i / block;
+      forward_block(loaded);
+    }
+    const double* a = &alpha[(i - loaded * block) * X];
     std::vector<double> weight(S, kImpossible);
     double total = kImpossible;
     for (std::size_t s = 0; s < S; ++s) {
       for (std::size_t k = 0; k < m; ++k)
-        weight[s] = log_add(weight[s], alpha[i * X + at(s, k)] + beta[at(s, k)]);
+        weight[s] = log_add(weight[s], a[at(s, k)] + beta[at(s, k)]);
       total = log_add(total, weight[s]);
     }
     if (total == kImpossible) return;  // no valid sequence at all

@@ -120,5 +120,27 @@ TEST(StatePosteriors, AmbiguousEvidenceIsShared) {
   EXPECT_GT(p.minCoeff(), 0.05);
 }
 
+// Beyond the storage limit the forward values are kept at checkpoints only
+// and computed again block by block: the same posteriors to the bit, for
+// blocks that divide the length and blocks that do not, and still equal to
+// the enumeration on a short input.
+TEST(StatePosteriors, CheckpointedForwardValuesGiveTheSameResultToTheBit) {
+  for (std::size_t min_duration : {1u, 4u, 9u})
+    for (std::size_t n : {2u, 17u, 400u, 2501u}) {
+      const Eigen::MatrixXd scores = random_scores(n, static_cast<unsigned>(n + min_duration));
+      const DecoderNetwork net = network(min_duration, 1.0, 2.0);
+      const Eigen::MatrixXd kept = state_posteriors(scores, net);
+      const Eigen::MatrixXd checkpointed = state_posteriors(scores, net, 1);
+      ASSERT_EQ(kept.rows(), checkpointed.rows());
+      EXPECT_TRUE((kept.array() == checkpointed.array()).all())
+          << "min_duration " << min_duration << ", " << n << " samples: largest difference "
+          << (kept - checkpointed).cwiseAbs().maxCoeff();
+    }
+  const Eigen::MatrixXd scores = random_scores(9, 3);
+  const DecoderNetwork net = network(2, 1.0, 2.0);
+  EXPECT_LT((state_posteriors(scores, net, 1) - brute_force(scores, net)).cwiseAbs().maxCoeff(),
+            1e-12);
+}
+
 }  // namespace
 }  // namespace contactid

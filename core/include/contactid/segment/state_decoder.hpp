@@ -40,7 +40,15 @@ std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
 /// space. Rows sum to 1; empty for no samples. They are as confident as the
 /// scores are independent: scores of neighbouring samples share windows, so
 /// read them as a ranking of the alternatives, not as calibrated odds.
-Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network);
+///
+/// Memory: the forward values of every sample and sub-state (samples x
+/// states x min_duration) are kept while they number at most `max_stored`;
+/// beyond that only sqrt(samples) checkpoints are, and the blocks between
+/// them are computed again on the way back (one more forward pass), with the
+/// same result to the bit.
+inline constexpr std::size_t kPosteriorStoredValues = std::size_t{1} << 22;  // 32 MB
+Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network,
+                                 std::size_t max_stored = kPosteriorStoredValues);
 
 /// The forward recursion of state_posteriors, one sample at a time, shared
 /// with the streaming filter (stream/forward_filter.hpp). The expanded chain
