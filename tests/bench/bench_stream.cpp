@@ -25,17 +25,7 @@ void run_stream(benchmark::State& st, bool globals_fixed) {
   stream::StreamSetup setup =
       stream::stream_setup(example_task(), test::task_states(example_task()));
   setup.noise = PoseNoise{5e-5, 0.05 * sim::kDeg, 0};
-  if (globals_fixed) {
-    sim::SimConfig truth;
-    const std::map<std::string, double> values = {{"peg_radius", truth.peg_radius},
-                                                  {"peg_length", truth.peg_length},
-                                                  {"surface_height", truth.surface_height}};
-    for (auto& f : setup.fixed)
-      for (const auto& [name, v] : values) {
-        f.values[name] = v;
-        f.covariance[name][name] = 1e-8;
-      }
-  }
+  if (globals_fixed) test::hold_peg_at_truth(setup.fixed);
   stream::StreamEngine engine(std::move(setup));
   std::vector<double> micros;
   micros.reserve(1 << 20);

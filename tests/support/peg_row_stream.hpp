@@ -5,26 +5,40 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "contactid/segment/state_rows.hpp"
+#include "contactid/segment/state_scores.hpp"
 #include "contactid/sim/simulate.hpp"
+#include "noisy_insertion.hpp"
 
 namespace contactid::test {
 
 /// Noisy simulated insertions (the segmentation tests' noise levels) at `rate` Hz.
 inline std::vector<PoseMatrix> simulated_log(std::uint64_t seed, int insertions,
                                              double rate = 50.0) {
-  sim::SimConfig c;
-  c.position_noise = 5e-5;
-  c.orientation_noise = 0.05 * sim::kDeg;
-  c.seed = seed;
-  c.insertions = insertions;
+  sim::SimConfig c = noisy_insertion(seed, insertions, rate);
   c.heading = 0.3 * static_cast<double>(seed);
-  c.rate = rate;
   return to_matrices(sim::simulate(c).trajectory);
+}
+
+/// Every state's peg radius, peg length and surface height held at the
+/// simulator's defaults (the truth of simulated_log) with a 0.1 mm std: a
+/// stream whose globals are known, as with --prior.
+inline void hold_peg_at_truth(std::vector<FixedValues>& fixed) {
+  const sim::SimConfig truth;
+  const std::map<std::string, double> values = {{"peg_radius", truth.peg_radius},
+                                                {"peg_length", truth.peg_length},
+                                                {"surface_height", truth.surface_height}};
+  for (auto& f : fixed)
+    for (const auto& [name, v] : values) {
+      f.values[name] = v;
+      f.covariance[name][name] = 1e-8;
+    }
 }
 
 /// `logs` logs of `insertions` insertions each, seeds 1.., one after the other.

@@ -7,6 +7,7 @@
 #include "contactid/segment/agreement.hpp"
 #include "contactid/segment/segmentation.hpp"
 #include "contactid/task/sample_durations.hpp"
+#include "noisy_insertion.hpp"
 #include "peg_support.hpp"
 
 namespace contactid {
@@ -37,13 +38,7 @@ AutoRun run(const std::vector<sim::SimResult>& trials, const TaskConfig& task = 
   return r;
 }
 
-sim::SimConfig noisy(std::uint64_t seed) {
-  sim::SimConfig c;
-  c.position_noise = 5e-5;
-  c.orientation_noise = 0.05 * sim::kDeg;
-  c.seed = seed;
-  return c;
-}
+sim::SimConfig noisy(std::uint64_t seed) { return test::noisy_insertion(seed); }
 
 const std::set<std::string> kContact = {"c1", "c2", "c23"};
 

@@ -7,21 +7,14 @@
 
 #include "contactid/segment/pose_outliers.hpp"
 #include "contactid/sim/simulate.hpp"
+#include "noisy_insertion.hpp"
 
 namespace contactid {
 namespace {
 
 constexpr double kThreshold = 8.0;
 
-sim::SimConfig noisy(std::uint64_t seed, int insertions = 1, double rate = 50.0) {
-  sim::SimConfig c;
-  c.position_noise = 5e-5;
-  c.orientation_noise = 0.05 * sim::kDeg;
-  c.seed = seed;
-  c.insertions = insertions;
-  c.rate = rate;
-  return c;
-}
+using test::noisy_insertion;
 
 std::vector<std::vector<PoseMatrix>> simulated(const sim::SimConfig& c) {
   return {to_matrices(sim::simulate(c).trajectory)};
@@ -52,7 +45,7 @@ std::set<std::size_t> flagged(const OutlierScreen& screen) {
 TEST(PoseOutliers, CleanInsertionsFlagNothing) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed)
     for (int insertions : {1, 3}) {
-      auto poses = simulated(noisy(seed, insertions));
+      auto poses = simulated(noisy_insertion(seed, insertions));
       const OutlierScreen s = screen_pose_outliers(poses, std::nullopt, kThreshold);
       EXPECT_TRUE(s.outliers.empty())
           << "seed " << seed << ": " << s.outliers.size() << " flagged, first at sample "
@@ -62,14 +55,14 @@ TEST(PoseOutliers, CleanInsertionsFlagNothing) {
 
 TEST(PoseOutliers, CleanFastLogsFlagNothing) {
   for (double rate : {200.0, 1000.0}) {
-    auto poses = simulated(noisy(4, 1, rate));
+    auto poses = simulated(noisy_insertion(4, 1, rate));
     EXPECT_TRUE(screen_pose_outliers(poses, std::nullopt, kThreshold).outliers.empty()) << rate;
   }
 }
 
 TEST(PoseOutliers, FindsEveryFiveMillimetreJumpAndNothingElse) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    auto poses = simulated(noisy(seed, 3));
+    auto poses = simulated(noisy_insertion(seed, 3));
     const std::size_t count = poses[0].size() / 100;  // 1%
     const std::set<std::size_t> moved = jump(poses[0], count, 0.005, seed);
     const OutlierScreen s = screen_pose_outliers(poses, std::nullopt, kThreshold);
@@ -83,13 +76,13 @@ TEST(PoseOutliers, FindsEveryFiveMillimetreJumpAndNothingElse) {
 
 TEST(PoseOutliers, FindsSmallJumpsJustAboveTheThreshold) {
   // 1 mm is 20 position stds: well above 8 even after the prediction's noise.
-  auto poses = simulated(noisy(7));
+  auto poses = simulated(noisy_insertion(7));
   const std::set<std::size_t> moved = jump(poses[0], 5, 0.001, 7);
   EXPECT_EQ(flagged(screen_pose_outliers(poses, std::nullopt, kThreshold)), moved);
 }
 
 TEST(PoseOutliers, FindsBurstsAndTheEnds) {
-  auto poses = simulated(noisy(2));
+  auto poses = simulated(noisy_insertion(2));
   auto& p = poses[0];
   const std::size_t n = p.size();
   const std::set<std::size_t> moved = {0, 1, 200, 201, 202, n - 1};
@@ -101,7 +94,7 @@ TEST(PoseOutliers, FindsBurstsAndTheEnds) {
 // pulls it further than the glitch itself is off, yet only the glitch is one.
 TEST(PoseOutliers, AGlitchNextToAnEndFlagsOnlyItself) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    auto poses = simulated(noisy(seed));
+    auto poses = simulated(noisy_insertion(seed));
     auto& p = poses[0];
     const std::set<std::size_t> moved = {1, p.size() - 2};
     for (std::size_t i : moved) p[i].position[0] -= 0.005;
@@ -110,7 +103,7 @@ TEST(PoseOutliers, AGlitchNextToAnEndFlagsOnlyItself) {
 }
 
 TEST(PoseOutliers, FindsOrientationGlitches) {
-  auto poses = simulated(noisy(3));
+  auto poses = simulated(noisy_insertion(3));
   auto& p = poses[0];
   const std::set<std::size_t> turned = {50, 300};
   for (std::size_t i : turned) {
@@ -122,7 +115,7 @@ TEST(PoseOutliers, FindsOrientationGlitches) {
 }
 
 TEST(PoseOutliers, ConfiguredNoiseIsUsed) {
-  auto poses = simulated(noisy(5));
+  auto poses = simulated(noisy_insertion(5));
   jump(poses[0], 3, 0.005, 5);
   // A noise model 100x too large sees no 5 mm glitch: 5 mm is 1 of its stds.
   const PoseNoise loose{5e-3, 5.0 * sim::kDeg, 0};
@@ -133,10 +126,10 @@ TEST(PoseOutliers, ConfiguredNoiseIsUsed) {
 }
 
 TEST(PoseOutliers, ThresholdZeroAndExactDataFlagNothing) {
-  auto poses = simulated(noisy(6));
+  auto poses = simulated(noisy_insertion(6));
   jump(poses[0], 3, 0.005, 6);
   EXPECT_TRUE(screen_pose_outliers(poses, std::nullopt, 0.0).outliers.empty());
-  sim::SimConfig exact = noisy(6);
+  sim::SimConfig exact = noisy_insertion(6);
   exact.position_noise = exact.orientation_noise = 0.0;
   auto clean = simulated(exact);
   const OutlierScreen s = screen_pose_outliers(clean, PoseNoise{0.0, 0.0, 0}, kThreshold);

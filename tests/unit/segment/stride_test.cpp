@@ -14,19 +14,14 @@
 #include "contactid/segment/state_rows.hpp"
 #include "contactid/segment/state_scores.hpp"
 #include "contactid/task/sample_durations.hpp"
+#include "noisy_insertion.hpp"
 #include "peg_support.hpp"
 #include "window_reference.hpp"
 
 namespace contactid {
 namespace {
 
-sim::SimConfig noisy(std::uint64_t seed) {
-  sim::SimConfig c;
-  c.position_noise = 5e-5;
-  c.orientation_noise = 0.05 * sim::kDeg;
-  c.seed = seed;
-  return c;
-}
+sim::SimConfig noisy(std::uint64_t seed) { return test::noisy_insertion(seed); }
 
 const PoseNoise kNoise{5e-5, 0.05 * sim::kDeg, 0};
 

@@ -118,17 +118,7 @@ void expect_engine_equals_reference(bool globals_fixed) {
   const std::vector<PoseMatrix> poses = test::simulated_log(3, 2);
   StreamSetup setup = stream_setup(example_task(), network_states());
   setup.noise = PoseNoise{5e-5, 0.05 * sim::kDeg, 0};
-  if (globals_fixed) {
-    const sim::SimConfig truth;
-    const std::map<std::string, double> values = {{"peg_radius", truth.peg_radius},
-                                                  {"peg_length", truth.peg_length},
-                                                  {"surface_height", truth.surface_height}};
-    for (auto& f : setup.fixed)
-      for (const auto& [name, v] : values) {
-        f.values[name] = v;
-        f.covariance[name][name] = 1e-8;
-      }
-  }
+  if (globals_fixed) test::hold_peg_at_truth(setup.fixed);
   setup.fixed.resize(setup.states.size());
   reference::Engine oracle(setup);
   StreamEngine engine(std::move(setup));
