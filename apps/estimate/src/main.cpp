@@ -30,6 +30,9 @@ namespace {
 
 constexpr const char* kVersion = "contactid-estimate 0.1.0";
 
+// More threads than this is a typo, not a machine.
+constexpr long kMaxThreads = 256;
+
 struct Options {
   std::string task;
   std::vector<std::string> inputs;
@@ -46,7 +49,7 @@ struct Options {
   bool stream = false;    ///< --stream: poses from stdin, JSON lines out (docs/streaming.md)
   std::string prior;      ///< with --stream: RESULT.json of an offline run
   std::size_t every = 1;  ///< with --stream: a line every Nth sample
-  unsigned threads = 0;   ///< for the file mode's scoring and estimation; 0 = every core
+  long threads = 0;       ///< for the file mode's scoring and estimation; 0 = every core
 };
 
 /// The joint-input summary in RESULT.json (key "robot").
@@ -191,7 +194,7 @@ int run(const Options& opt) {
     std::cout << describe_durations(task.segmentation, period) << '\n';
   }
   EstimationOptions options = estimation_options(task);
-  options.threads = opt.threads;
+  options.threads = static_cast<unsigned>(opt.threads);
 
   EstimationResult result;
   nlohmann::json extra;
@@ -391,6 +394,11 @@ int main(int argc, char** argv) {
       if (opt.output.empty()) missing += " --output";
       if (!missing.empty()) {
         std::cerr << "contactid-estimate: missing" << missing << " (see --help)\n";
+        return app::kUsageError;
+      }
+      if (opt.threads < 0 || opt.threads > kMaxThreads) {
+        std::cerr << "contactid-estimate: --threads must be 0 (every core) or a count from 1 to "
+                  << kMaxThreads << ", not " << opt.threads << " (see --help)\n";
         return app::kUsageError;
       }
       if (const std::string problem = robot_usage_problem(opt); !problem.empty()) {

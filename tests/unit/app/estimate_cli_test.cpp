@@ -154,6 +154,18 @@ TEST(EstimateCli, MissingOptionsAreAUsageError) {
   EXPECT_NE(r.out.find("missing --input --output"), std::string::npos) << r.out;
 }
 
+TEST(EstimateCli, AThreadCountOutOfRangeIsAUsageError) {
+  for (const char* bad : {"-1", "257"}) {
+    const CliRun r = run_cli("--task " + kExample + "/task.yaml --input " + kExample +
+                             "/insertion.csv --output " + tmp("R.json") + " --threads=" + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.out.find("--threads must be 0 (every core) or a count from 1 to 256, not " +
+                         std::string(bad)),
+              std::string::npos)
+        << r.out;
+  }
+}
+
 TEST(EstimateCli, BadPoseFileNamesFileLineAndReason) {
   const std::string bad = tmp("bad.csv");
   std::ofstream(bad) << "t,px,py,pz,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n0.02,0,0,nan,1,0,0,0\n";
