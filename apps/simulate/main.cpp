@@ -71,6 +71,7 @@ std::optional<std::vector<double>> number_list(const std::string& text) {
 struct DegreeOptions {
   double tilt, rocking, heading, heading_step, c1_heading, c2_heading, c23_start, end_tilt;
   double wobble, retreat_tilt, spin;
+  double hole_tilt_x, hole_tilt_y, grasp_tilt_x, grasp_tilt_y;
 };
 
 po::options_description describe_robot(Cli& cli, RobotOptions& r) {
@@ -214,8 +215,21 @@ po::options_description describe(SimConfig& c, DegreeOptions& d, Cli& cli) {
       "rim-slip", option_with_default(&c.rim_slip, c.rim_slip),
       "peak slide of the c2 rim contact along the rim (out and back), m");
 
+  po::options_description misaligned("Misalignments (degrees, each within +-10, all 0 by default)");
+  misaligned.add_options()(
+      "hole-tilt-x-deg", option_with_default(&d.hole_tilt_x, c.hole_tilt_x / kDeg),
+      "x of the hole tilt R_e = exp([x, y, 0]^): the surface and hole axis turned about the hole "
+      "centre on the surface")("hole-tilt-y-deg",
+                               option_with_default(&d.hole_tilt_y, c.hole_tilt_y / kDeg),
+                               "y of the hole tilt")(
+      "grasp-tilt-x-deg", option_with_default(&d.grasp_tilt_x, c.grasp_tilt_x / kDeg),
+      "x of the grasp tilt R_g = exp([x, y, 0]^) of the peg in the reported tool frame G: "
+      "R_WG' = R_WG R_g")("grasp-tilt-y-deg",
+                          option_with_default(&d.grasp_tilt_y, c.grasp_tilt_y / kDeg),
+                          "y of the grasp tilt");
+
   po::options_description all;
-  all.add(io).add(sampling).add(geometry).add(motion).add(imperfect);
+  all.add(io).add(sampling).add(geometry).add(motion).add(imperfect).add(misaligned);
   return all;
 }
 
@@ -242,8 +256,9 @@ std::optional<int> parse(int argc, char** argv, Cli& cli) {
     std::cout << "Usage: " << kProgram
               << " --output POSES.csv --truth TRUTH.json [options]\n"
                  "Simulates teleoperated peg-in-hole insertions (free, c1, c2, c23) with exact\n"
-                 "contact kinematics, then adds Gaussian pose noise. Negative values: use\n"
-                 "--option=-1. Exit codes: 0 ok, 1 cannot write output, 2 bad options.\n"
+                 "contact kinematics, optionally through a tilted hole and a tilted grasp, then\n"
+                 "adds Gaussian pose noise. Negative values: use --option=-1. Exit codes: 0 ok,\n"
+                 "1 cannot write output, 2 bad options.\n"
               << options << "\n";
     return 0;
   }
@@ -284,6 +299,10 @@ std::optional<int> parse(int argc, char** argv, Cli& cli) {
   c.free_wobble = d.wobble * kDeg;
   c.retreat_tilt = d.retreat_tilt * kDeg;
   c.spin_rate = d.spin * kDeg;
+  c.hole_tilt_x = d.hole_tilt_x * kDeg;
+  c.hole_tilt_y = d.hole_tilt_y * kDeg;
+  c.grasp_tilt_x = d.grasp_tilt_x * kDeg;
+  c.grasp_tilt_y = d.grasp_tilt_y * kDeg;
 
   const auto errors = contactid::sim::config_errors(c);
   if (!errors.empty()) {

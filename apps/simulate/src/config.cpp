@@ -102,6 +102,10 @@ std::vector<std::string> config_errors(const SimConfig& c) {
       {"bounce_duration", c.bounce_duration},
       {"bounce_height", c.bounce_height},
       {"rim_slip", c.rim_slip},
+      {"hole_tilt_x", c.hole_tilt_x},
+      {"hole_tilt_y", c.hole_tilt_y},
+      {"grasp_tilt_x", c.grasp_tilt_x},
+      {"grasp_tilt_y", c.grasp_tilt_y},
   };
   for (const auto& [name, v] : all) k.finite(name, v);
   if (!k.errors.empty()) return k.errors;  // the rules below assume finite values
@@ -157,6 +161,15 @@ std::vector<std::string> config_errors(const SimConfig& c) {
     k.add("rim_slip", fmt(c.rim_slip) + " m exceeds " + fmt(max_rim_slip(c)) +
                           " m: with the c2 heading amplitude the heading would turn past 0.9 "
                           "acos(r / R_h) from the contact's radius");
+  }
+  const std::pair<const char*, double> misalignments[] = {{"hole_tilt_x", c.hole_tilt_x},
+                                                          {"hole_tilt_y", c.hole_tilt_y},
+                                                          {"grasp_tilt_x", c.grasp_tilt_x},
+                                                          {"grasp_tilt_y", c.grasp_tilt_y}};
+  for (const auto& [name, v] : misalignments) {
+    if (!(std::abs(v) <= kMaxMisalignment)) {
+      k.add(name, fmt(v / kDeg) + " deg must be within +-" + fmt(kMaxMisalignment / kDeg) + " deg");
+    }
   }
   return k.errors;
 }

@@ -47,6 +47,10 @@ nlohmann::json config_to_json(const SimConfig& c) {
       {"bounce_duration", c.bounce_duration},
       {"bounce_height", c.bounce_height},
       {"rim_slip", c.rim_slip},
+      {"hole_tilt_x", c.hole_tilt_x},
+      {"hole_tilt_y", c.hole_tilt_y},
+      {"grasp_tilt_x", c.grasp_tilt_x},
+      {"grasp_tilt_y", c.grasp_tilt_y},
   };
 }
 

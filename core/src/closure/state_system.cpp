@@ -69,7 +69,9 @@ struct ContactRowsAlong {
 
 }  // namespace
 
-LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments) {
+LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments,
+                                Instruments instruments) {
+  const bool with_z = instruments == Instruments::made;
   const StateLayout layout = state_layout(state, segments.size());
   // Column of each contact's parameter and of each of its constant coordinates.
   std::vector<std::vector<std::size_t>> param_col(state.contacts.size());
@@ -95,7 +97,7 @@ LinearSystem build_state_system(const StateModel& state, std::span<const Segment
   sys.row_kind.reserve(max_rows);
   sys.row_sample.reserve(max_rows);
 
-  sys.Z = Eigen::MatrixXd::Zero(sys.A.rows(), sys.A.cols());
+  if (with_z) sys.Z = Eigen::MatrixXd::Zero(sys.A.rows(), sys.A.cols());
   // Every sample's rows first, so that each row's instrument can be made
   // from the same rows of the samples before and after it; each contact's
   // rows of a segment in one block (a heap block per sample cost more than
@@ -128,13 +130,13 @@ LinearSystem build_state_system(const StateModel& state, std::span<const Segment
           for (std::size_t j = 0; j < P; ++j) {
             const auto jj = static_cast<Eigen::Index>(j);
             sys.A(row, param_col[c][j]) += own(r, jj);
-            sys.Z(row, param_col[c][j]) += z(jj);
+            if (with_z) sys.Z(row, param_col[c][j]) += z(jj);
           }
           for (std::size_t j = 0; j < contact.constant_coordinates.size(); ++j) {
             const auto col = layout.local_column(s, local_offset[c] + j);
             const auto jj = static_cast<Eigen::Index>(P + j);
             sys.A(row, col) = own(r, jj);
-            sys.Z(row, col) = z(jj);
+            if (with_z) sys.Z(row, col) = z(jj);
           }
           sys.b(row) = along.b[3 * i + static_cast<std::size_t>(r)];
           sys.row_kind.push_back(static_cast<int>(c * 3 + r));
@@ -144,7 +146,7 @@ LinearSystem build_state_system(const StateModel& state, std::span<const Segment
     }
   }
   sys.A.conservativeResize(row, Eigen::NoChange);
-  sys.Z.conservativeResize(row, Eigen::NoChange);
+  if (with_z) sys.Z.conservativeResize(row, Eigen::NoChange);
   sys.b.conservativeResize(row);
   return sys;
 }

@@ -133,7 +133,8 @@ void sensitive_rows_only(const StateModel& state, const StateColumns& columns,
 
 StateRows state_rows(const StateModel& state, std::span<const PoseMatrix> poses) {
   const SegmentPoses run{poses, 0};
-  LinearSystem sys = build_state_system(state, std::span<const SegmentPoses>(&run, 1));
+  LinearSystem sys =
+      build_state_system(state, std::span<const SegmentPoses>(&run, 1), Instruments::omitted);
   StateRows out;
   out.unknowns = std::move(sys.unknowns);
   out.A = std::move(sys.A);

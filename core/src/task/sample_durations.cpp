@@ -74,7 +74,10 @@ bool needs_sample_period(const SegmentationSettings& settings) {
 }
 
 std::size_t window_stride_of(const SegmentationSettings& settings) {
-  if (settings.window_stride) return *settings.window_stride;
+  // A stride beyond the window would leave samples that no window sees.
+  if (settings.window_stride)
+    return std::clamp<std::size_t>(*settings.window_stride, 1,
+                                   std::max<std::size_t>(1, settings.window));
   const double per_paper_window =
       static_cast<double>(settings.window) / static_cast<double>(kPaperWindowSamples);
   return std::max<std::size_t>(1, static_cast<std::size_t>(std::round(per_paper_window)));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -23,15 +24,22 @@ TEST(ParallelFor, EveryIndexRunsExactlyOnceForAnyThreadCount) {
 }
 
 TEST(ParallelFor, MoreThanOneThreadRunsTheWork) {
-  // Work that waits for a second caller can only finish if two threads run it.
+  // Each call waits for the other: with two threads both arrive while the
+  // other waits. Run on one thread, the first call gives up after the
+  // deadline (a failure, not a hang until ctest's timeout).
   std::atomic<int> arrived{0};
   std::vector<std::thread::id> ids(2);
+  std::vector<char> met(2, 0);  // not vector<bool>: its bits share words
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   parallel_for(2, 2, [&](std::size_t i) {
     ids[i] = std::this_thread::get_id();
     ++arrived;
-    while (arrived.load() < 2) std::this_thread::yield();
+    while (arrived.load() < 2 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::yield();
+    met[i] = arrived.load() == 2;
   });
   EXPECT_NE(ids[0], ids[1]);
+  EXPECT_TRUE(met[0] && met[1]) << "the two calls never overlapped";
 }
 
 TEST(ParallelFor, NothingToDoCallsNothing) {

@@ -180,6 +180,8 @@ TEST(WindowStride, TheTaskDefaultFollowsTheWindow) {
   s.window = 2;
   EXPECT_EQ(window_stride_of(s), 1u);
   s.window_stride = 3;
+  EXPECT_EQ(window_stride_of(s), 2u);  // never past the window
+  s.window = 40;
   EXPECT_EQ(window_stride_of(s), 3u);
   TaskConfig task = test::example_task();
   task.segmentation.window = 600;

@@ -7,6 +7,7 @@ contactid_test(NAME test_sim
     test_sim_config.cpp
     test_sim_cli.cpp
     test_sim_imperfections.cpp
+    tilt_test.cpp
   LIBRARIES contactid_pegsim)
 # The CLI tests run the built executable.
 add_dependencies(test_sim contactid_simulate)

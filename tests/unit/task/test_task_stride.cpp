@@ -35,6 +35,16 @@ TEST(TaskStride, InSamplesIsRead) {
   EXPECT_EQ(c.line_of("segmentation.window_stride"), line_with(text, "window_stride: 4"));
 }
 
+TEST(TaskStride, AStrideBeyondTheWindowIsTheWindow) {
+  // The scoring fits a window every stride samples: any longer and samples
+  // between windows would be in none, and the report would space its
+  // per-window estimates differently from the scoring.
+  const TaskConfig c = parse_task_config(with_stride("window_stride: 500"), "x.yaml");
+  EXPECT_EQ(c.segmentation.window, 30u);
+  EXPECT_EQ(window_stride_of(c.segmentation), 30u);
+  EXPECT_EQ(estimation_options(c).window_stride, 30u);
+}
+
 TEST(TaskStride, InSecondsIsResolvedAtTheRate) {
   std::string text = with_stride("window_stride_seconds: 0.01");
   text = replaced(text, "window: 30", "window_seconds: 0.6");

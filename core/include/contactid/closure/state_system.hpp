@@ -47,8 +47,15 @@ struct StateLayout {
 
 StateLayout state_layout(const StateModel& state, std::size_t segments);
 
+/// Whether build_state_system also makes the instruments Z (for the mixed
+/// LS-TLS and IV solvers); the window scoring reads A and b only, and Z is
+/// as large as A.
+enum class Instruments { made, omitted };
+
 /// Builds b = A x for the state over the segments. Samples where a contact is
-/// undefined contribute no rows for that contact.
-LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments);
+/// undefined contribute no rows for that contact. With Instruments::omitted,
+/// Z is left empty.
+LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments,
+                                Instruments instruments = Instruments::made);
 
 }  // namespace contactid

@@ -38,7 +38,7 @@ bool needs_sample_period(const SegmentationSettings& settings);
 inline constexpr std::size_t kPaperWindowSamples = 30;
 
 /// The likelihood method's window stride in samples: window_stride when
-/// given, else max(1, round(window / kPaperWindowSamples)), so that a window
+/// given (at most the window), else max(1, round(window / kPaperWindowSamples)), so that a window
 /// of any length is fitted about 30 times per window span (stride 1 for the
 /// paper's window, 20 for 0.6 s at 1 kHz; docs/segmentation.md, "Window stride").
 std::size_t window_stride_of(const SegmentationSettings& settings);

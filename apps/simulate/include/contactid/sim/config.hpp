@@ -74,7 +74,19 @@ struct SimConfig {
   double bounce_duration = 0.03;  ///< s, the contact lost and the sample labelled free
   double bounce_height = 2e-4;    ///< peak lift of a bounce, m
   double rim_slip = 0.0;          ///< peak slide of the c2 rim contact along the rim, m
+
+  // Misalignments, each within kMaxMisalignment, all 0 by default. The motion
+  // above is built in the upright environment frame E for the peg frame G'; the
+  // reported pose is (R_e R R_g^T, c + R_e (p - c)) with c = (cx, cy, h), R_e =
+  // exp([hole_tilt_x, hole_tilt_y, 0]^), R_g = exp([grasp_tilt_x, grasp_tilt_y, 0]^).
+  double hole_tilt_x = 0.0;   ///< hole axis tilt about W x, rad (environment turned about c)
+  double hole_tilt_y = 0.0;   ///< hole axis tilt about W y, rad
+  double grasp_tilt_x = 0.0;  ///< peg axis tilt in the tool frame about G x, rad (R_WG' = R_WG R_g)
+  double grasp_tilt_y = 0.0;  ///< peg axis tilt in the tool frame about G y, rad
 };
+
+/// The largest |hole_tilt_*| and |grasp_tilt_*| accepted.
+inline constexpr double kMaxMisalignment = 10.0 * kDeg;
 
 /// The c23 start tilt actually used: min(c23_start_tilt, 0.9 acos(r / R_h)).
 /// Above acos(r / R_h) the leading tip point would be above the surface while

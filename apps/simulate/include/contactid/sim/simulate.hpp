@@ -50,6 +50,14 @@
 //         sign, 0.5-1 of it) sin^2(pi x) and back: the operator does not pivot
 //         about a fixed rim point as the paper anticipates.
 //
+//   Misalignments (config.hpp, 0 by default): everything above is the pose
+//   (R, p) of the peg frame G' in the upright environment E. The pose reported
+//   (exact, and the one the noise is added to) is (R_e R R_g^T, c + R_e (p - c)):
+//   the environment turned by R_e = exp([hole_tilt_x, hole_tilt_y, 0]^) about
+//   the hole centre c = (cx, cy, h) on the surface, and the tool frame G with
+//   R_WG' = R_WG R_g, R_g = exp([grasp_tilt_x, grasp_tilt_y, 0]^), same origin.
+//   Labels, segments and the truth's rim points (in E) are unchanged.
+//
 //   Phase boundaries are pose-continuous (velocities may jump at c1 starts).
 //   Sampling: t_i = i / rate, from 0 to the total duration inclusive; sample i
 //   belongs to the phase [t_begin, t_end) that contains t_i (the last sample to
@@ -94,7 +102,8 @@ struct BounceTruth {
 
 struct Truth {
   /// DESIGN.md names in its order: peg_radius, peg_length, surface_height,
-  /// hole_center_x, hole_center_y, hole_radius.
+  /// hole_center_x, hole_center_y, hole_radius; then, only when one of them is
+  /// not 0, hole_tilt_x, hole_tilt_y, grasp_tilt_x, grasp_tilt_y (rad).
   std::vector<std::pair<std::string, double>> parameters;
   std::vector<Segment> segments;  ///< the phases; bounces inside them are in `bounces`
   std::vector<BounceTruth> bounces;
