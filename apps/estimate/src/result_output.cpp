@@ -1,5 +1,6 @@
 #include "contactid/app/result_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -242,6 +243,7 @@ json refinement_json(const RefinementReport& report, const EstimationResult& two
   j["reason"] = r.reason;
   j["condition_number"] = json_number(r.condition_number);
   j["iterations"] = r.iterations;
+  if (r.tilt_rounds > 0) j["tilt_rounds"] = r.tilt_rounds;
   j["samples"] = r.samples;
   j["residuals"] = r.residuals;
   j["unknowns"] = r.unknowns;
@@ -290,7 +292,12 @@ void print_refinement_summary(std::ostream& out, const RefinementReport& report,
                 "std", "std/CRLB", "refined", "std", "std/CRLB",
                 truth ? "        truth  error/std" : "");
   out << line;
-  for (const auto& name : order) {
+  // The task's parameters, then what only the refinement estimates (the
+  // relaxed assumptions' tilt angles, in radians).
+  std::vector<std::string> names = order;
+  for (const auto& [name, p] : r.parameters)
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  for (const auto& name : names) {
     std::snprintf(line, sizeof line, "  %-16s", name.c_str());
     out << line;
     const auto refined = r.parameters.find(name);
@@ -300,7 +307,9 @@ void print_refinement_summary(std::ostream& out, const RefinementReport& report,
       std::snprintf(line, sizeof line, " %12.7f %10.7f %9.2f", before->second.value,
                     before->second.std, before->second.std / crlb);
     else
-      std::snprintf(line, sizeof line, " %32s", "not identified");
+      std::snprintf(line, sizeof line, " %32s",
+                    std::find(order.begin(), order.end(), name) == order.end() ? "(refinement only)"
+                                                                               : "not identified");
     out << line;
     if (refined == r.parameters.end()) {
       std::snprintf(line, sizeof line, "  %33s\n", "not identified");

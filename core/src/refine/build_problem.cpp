@@ -86,14 +86,44 @@ class Builder {
   std::map<std::string, std::size_t> global_index_;
 };
 
+// Step of the central differences by a tilt angle: rounding costs
+// ~eps |b| / h (1e-10 of the derivative), truncation ~h^2.
+constexpr double kTiltStep = 1e-6;
+
+// The rows' derivatives by each free tilt angle at the sample's (measured)
+// pose turned by the tilt; false
+// where a perturbed pose changes the number of rows (the model is undefined
+// nearby).
+bool add_tilt_columns(const StateModel& state, const PoseMatrix& pose, const TiltModel& tilt,
+                      const std::array<std::size_t, kTiltAngles>& blocks, Eigen::Index rows,
+                      SampleRows& sample) {
+  for (std::size_t k = 0; k < kTiltAngles; ++k) {
+    if (!tilt.free[k]) continue;
+    auto plus = tilt.angles, minus = tilt.angles;
+    plus[k] += kTiltStep;
+    minus[k] -= kTiltStep;
+    const PoseMatrix at_plus = tilted_pose(pose, plus, tilt.pivot);
+    const PoseMatrix at_minus = tilted_pose(pose, minus, tilt.pivot);
+    const StateRows up = state_rows(state, std::span<const PoseMatrix>(&at_plus, 1));
+    const StateRows down = state_rows(state, std::span<const PoseMatrix>(&at_minus, 1));
+    if (up.A.rows() != rows || down.A.rows() != rows) return false;
+    sample.tilts.push_back({blocks[k], tilt.angles[k], (up.A - down.A) / (2.0 * kTiltStep),
+                            (up.b - down.b) / (2.0 * kTiltStep)});
+  }
+  return true;
+}
+
 }  // namespace
 
 Problem build_problem(const std::vector<StateModel>& states,
                       const std::vector<std::vector<PoseMatrix>>& poses,
                       const EstimationResult& start, const PoseCovarianceAt& noise,
-                      const RefinementOptions& options) {
+                      const RefinementOptions& options, const TiltModel& tilt) {
   Problem problem;
   Builder builder(start, problem);
+  std::array<std::size_t, kTiltAngles> tilt_block{};
+  for (std::size_t k = 0; k < kTiltAngles; ++k)
+    if (tilt.free[k]) tilt_block[k] = builder.global(kTiltNames[k], tilt.angles[k]);
   const bool circle_named = !options.circle_center_x.empty() && !options.circle_center_y.empty() &&
                             !options.circle_radius.empty();
   problem.circle = circle_named && start.circle.has_value();
@@ -163,12 +193,14 @@ Problem build_problem(const std::vector<StateModel>& states,
       problem.segments.push_back({&state, y});
       const auto& input = poses.at(seg.input);
       for (std::size_t i = seg.first; i <= seg.last && i < input.size(); ++i) {
-        PoseSensitiveRows rows = pose_sensitive_rows(state, input[i]);
+        const PoseMatrix pose = tilted_pose(input[i], tilt.angles, tilt.pivot);
+        PoseSensitiveRows rows = pose_sensitive_rows(state, pose);
         if (!rows.valid) continue;
-        const PoseMatrix weight_pose = neighbour_pose(input, i);
+        const PoseMatrix weight_pose =
+            tilted_pose(neighbour_pose(input, i), tilt.angles, tilt.pivot);
         PoseSensitiveRows at_weight_pose = pose_sensitive_rows(state, weight_pose);
         const Eigen::Matrix<double, 6, 6> factor =
-            covariance_factor(noise(seg.input, i), seg.input, i);
+            covariance_factor(tilted_covariance(noise(seg.input, i), tilt.angles), seg.input, i);
         const RowNoiseShift shift = pose_noise_shift(state, weight_pose, factor);
         any_noise = any_noise || !factor.isZero(0.0);
         if (!at_weight_pose.valid || !shift.valid || at_weight_pose.rows.rows() != rows.rows.rows())
@@ -179,6 +211,9 @@ Problem build_problem(const std::vector<StateModel>& states,
               " rows per sample; at most " + std::to_string(refinement::kMaxSampleRows) +
               " are supported");
         SampleRows sample;
+        if (tilt.any_free() &&
+            !add_tilt_columns(state, input[i], tilt, tilt_block, rows.rows.rows(), sample))
+          continue;
         sample.A = rows.rows.A - shift.A;
         sample.b = rows.rows.b - shift.b;
         for (std::size_t j = 0; j < 6; ++j) {

@@ -28,18 +28,27 @@ Information fisher_information(const Problem& problem, const std::vector<double>
   for (const SampleRows& s : problem.samples) {
     const Eigen::VectorXd y = assemble_y(s.y, values);
     const Eigen::MatrixXd L = residual_factor(s, y);
-    // Sparse dy/d(blocks) gathered into the blocks this sample touches.
+    // Sparse dy/d(blocks) gathered into the blocks this sample touches, then
+    // the free tilt angles: e = b + sum_k (g_k - at_k) (db_k - dA_k y) - A y.
     std::vector<std::size_t> touched;
     for (const YPartial& p : y_partials(s.y, values))
       if (std::find(touched.begin(), touched.end(), p.block) == touched.end())
         touched.push_back(p.block);
+    for (const TiltColumn& c : s.tilts) touched.push_back(c.block);
     Eigen::MatrixXd M =
         Eigen::MatrixXd::Zero(s.A.cols(), static_cast<Eigen::Index>(touched.size()));
     for (const YPartial& p : y_partials(s.y, values)) {
       const auto col = std::find(touched.begin(), touched.end(), p.block) - touched.begin();
       M(p.entry, col) += p.value;
     }
-    const Eigen::MatrixXd J = L.triangularView<Eigen::Lower>().solve(-(s.A * M));
+    Eigen::MatrixXd A_at = s.A;
+    for (const TiltColumn& c : s.tilts) A_at += (values[c.block] - c.at) * c.dA;
+    Eigen::MatrixXd G = -(A_at * M);
+    for (std::size_t k = 0; k < s.tilts.size(); ++k) {
+      const auto col = static_cast<Eigen::Index>(touched.size() - s.tilts.size() + k);
+      G.col(col) += s.tilts[k].db - s.tilts[k].dA * y;
+    }
+    const Eigen::MatrixXd J = L.triangularView<Eigen::Lower>().solve(G);
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     for (std::size_t a = 0; a < touched.size(); ++a)
       for (std::size_t b = 0; b < touched.size(); ++b)

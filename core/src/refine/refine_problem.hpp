@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "contactid/refine/refinement.hpp"
+#include "tilt_model.hpp"
 
 namespace contactid::refinement {
 
@@ -26,6 +27,17 @@ struct YEntry {
 /// residual's whitening works on the stack up to this.
 inline constexpr Eigen::Index kMaxSampleRows = 8;
 
+/// A free tilt angle's block and the rows' derivatives by it at `at`, the
+/// angle the rows were evaluated at: with the angle at g the rows are
+/// A + (g - at) dA and b + (g - at) db (relinearised at the solution by
+/// refine() until the angle stops moving).
+struct TiltColumn {
+  std::size_t block = 0;
+  double at = 0.0;
+  Eigen::MatrixXd dA;
+  Eigen::VectorXd db;
+};
+
 /// One sample's rows. dA[k], db[k] are the derivatives along column k of a
 /// factor F of the pose noise's covariance (F F^T), so the residual's
 /// covariance is sum_k d_k d_k^T with d_k = db[k] - dA[k] y.
@@ -34,7 +46,8 @@ struct SampleRows {
   Eigen::VectorXd b;
   std::array<Eigen::MatrixXd, 6> dA;
   std::array<Eigen::VectorXd, 6> db;
-  std::vector<YEntry> y;  ///< one per column of A
+  std::vector<YEntry> y;          ///< one per column of A
+  std::vector<TiltColumn> tilts;  ///< the free tilt angles (none for the rigid model)
 };
 
 struct Block {
@@ -59,11 +72,13 @@ struct Problem {
   bool circle = false;  ///< the labelled points lie on the circle
 };
 
-/// Builds the problem; an empty `samples` means nothing to refine (notes say why).
+/// Builds the problem; an empty `samples` means nothing to refine (notes say
+/// why). The rows are those of the poses turned by `tilt` (tilt_model.hpp);
+/// each free angle is a global block starting at its `angles` value.
 Problem build_problem(const std::vector<StateModel>& states,
                       const std::vector<std::vector<PoseMatrix>>& poses,
                       const EstimationResult& start, const PoseCovarianceAt& noise,
-                      const RefinementOptions& options);
+                      const RefinementOptions& options, const TiltModel& tilt = {});
 
 /// y of a sample (or segment) from block values, and dy/d(blocks) as
 /// (entry of y, block, value).

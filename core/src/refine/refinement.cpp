@@ -49,7 +49,10 @@ class SampleCost {
           break;
       }
     }
-    refinement::whitened_residual(rows_, y.data(), residual);
+    T tilt[refinement::kTiltAngles];
+    for (std::size_t k = 0; k < rows_.tilts.size(); ++k)
+      tilt[k] = p[local(rows_.tilts[k].block)][0];
+    refinement::whitened_residual(rows_, y.data(), tilt, residual);
     return true;
   }
 
@@ -74,6 +77,7 @@ std::vector<std::size_t> blocks_of(const SampleRows& s) {
       add(e.radius);
     }
   }
+  for (const refinement::TiltColumn& c : s.tilts) add(c.block);
   return out;
 }
 
@@ -82,7 +86,9 @@ double chi_square(const Problem& problem, const std::vector<double>& values) {
   for (const SampleRows& s : problem.samples) {
     const Eigen::VectorXd y = refinement::assemble_y(s.y, values);
     Eigen::VectorXd r(s.A.rows());
-    refinement::whitened_residual(s, y.data(), r.data());
+    double tilt[refinement::kTiltAngles];
+    for (std::size_t k = 0; k < s.tilts.size(); ++k) tilt[k] = values[s.tilts[k].block];
+    refinement::whitened_residual(s, y.data(), tilt, r.data());
     sum += r.squaredNorm();
   }
   return sum;
@@ -176,17 +182,24 @@ std::string not_identifiable(const refinement::Information& info,
   return out.str();
 }
 
+RefinementResult refine_at(const std::vector<StateModel>& states,
+                           const std::vector<std::vector<PoseMatrix>>& poses,
+                           const EstimationResult& start, const PoseCovarianceAt& noise,
+                           const RefinementOptions& options, const refinement::TiltModel& tilt,
+                           std::map<std::string, double>* solved = nullptr);
+
 // When the points do not pin a circle (one insertion from one heading: two
 // clusters), the rest can still be refined with the points free; the circle's
 // parameters then keep their two-pass values, and the notes say why.
 RefinementResult without_circle(const std::vector<StateModel>& states,
                                 const std::vector<std::vector<PoseMatrix>>& poses,
                                 const EstimationResult& start, const PoseCovarianceAt& noise,
-                                RefinementOptions options, const std::string& why) {
+                                RefinementOptions options, const refinement::TiltModel& tilt,
+                                const std::string& why) {
   options.circle_center_x.clear();
   options.circle_center_y.clear();
   options.circle_radius.clear();
-  RefinementResult result = refine(states, poses, start, noise, options);
+  RefinementResult result = refine_at(states, poses, start, noise, options, tilt);
   std::erase_if(result.notes, [](const std::string& n) { return n.rfind("no circle", 0) == 0; });
   result.notes.insert(result.notes.begin(),
                       "with the " + options.point_label + " points on one circle, " + why +
@@ -212,12 +225,15 @@ RefinementResult refine(const std::vector<StateModel>& states,
       options);
 }
 
-RefinementResult refine(const std::vector<StateModel>& states,
-                        const std::vector<std::vector<PoseMatrix>>& poses,
-                        const EstimationResult& start, const PoseCovarianceAt& noise,
-                        const RefinementOptions& options) {
+namespace {
+
+RefinementResult refine_at(const std::vector<StateModel>& states,
+                           const std::vector<std::vector<PoseMatrix>>& poses,
+                           const EstimationResult& start, const PoseCovarianceAt& noise,
+                           const RefinementOptions& options, const refinement::TiltModel& tilt,
+                           std::map<std::string, double>* solved) {
   RefinementResult result;
-  Problem problem = refinement::build_problem(states, poses, start, noise, options);
+  Problem problem = refinement::build_problem(states, poses, start, noise, options, tilt);
   result.notes = problem.notes;
   result.states = problem.states;
   if (problem.samples.empty()) {
@@ -256,7 +272,7 @@ RefinementResult refine(const std::vector<StateModel>& states,
           refinement::fisher_information(problem, values, options.condition_limit);
       at_start.covariance.size() == 0) {
     if (problem.circle)
-      return without_circle(states, poses, start, noise, options,
+      return without_circle(states, poses, start, noise, options, tilt,
                             not_identifiable(at_start, options));
     result.condition_number = at_start.condition_number;
     result.reason = not_identifiable(at_start, options);
@@ -274,11 +290,17 @@ RefinementResult refine(const std::vector<StateModel>& states,
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &cp, &summary);
+  // Where the solver stopped, converged or not: the next linearisation point
+  // of the tilt rounds.
+  if (solved)
+    for (std::size_t b = 0; b < problem.blocks.size(); ++b)
+      if (problem.blocks[b].global) (*solved)[problem.blocks[b].name] = values[b];
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   if (!result.converged) {
     result.reason = "the refinement did not converge: " + summary.message;
-    if (problem.circle) return without_circle(states, poses, start, noise, options, result.reason);
+    if (problem.circle)
+      return without_circle(states, poses, start, noise, options, tilt, result.reason);
     return result;
   }
 
@@ -287,7 +309,8 @@ RefinementResult refine(const std::vector<StateModel>& states,
   result.condition_number = info.condition_number;
   if (info.covariance.size() == 0) {
     result.reason = not_identifiable(info, options);
-    if (problem.circle) return without_circle(states, poses, start, noise, options, result.reason);
+    if (problem.circle)
+      return without_circle(states, poses, start, noise, options, tilt, result.reason);
     return result;
   }
   std::vector<std::size_t> globals;
@@ -334,6 +357,132 @@ RefinementResult refine(const std::vector<StateModel>& states,
   result.identifiable = !result.parameters.empty();
   if (!result.identifiable) result.reason = "not identifiable: no parameter within max_std";
   return result;
+}
+
+// Rounds of relinearisation at most; each solves the whole problem again.
+// From the rigid start the angles settle in 3-5 (Gauss-Newton on the angles
+// through the rows' derivatives, the pivot contracting by ~the tilt).
+constexpr int kMaxTiltRounds = 8;
+// Changes of the angles and the pivot below this share of their Cramér-Rao
+// std end the rounds: what is left moves no estimate.
+constexpr double kSettledShareOfStd = 1e-3;
+
+// Why a tilt model cannot be used (empty when it can): the run is not
+// identifiable, or an angle's Cramér-Rao std exceeds the limit.
+std::string tilt_trouble(const RefinementResult& r, const refinement::TiltModel& tilt,
+                         const RefinementOptions& options) {
+  if (!r.identifiable || !r.converged) return r.reason;
+  for (std::size_t k = 0; k < refinement::kTiltAngles; ++k) {
+    if (!tilt.free[k]) continue;
+    const auto it = r.parameters.find(refinement::kTiltNames[k]);
+    if (it == r.parameters.end()) return refinement::kTiltNames[k] + " not identifiable";
+    if (!(it->second.crlb_std <= options.max_tilt_std))
+      return refinement::kTiltNames[k] + " not identifiable: Cramér-Rao std " +
+             std::to_string(it->second.crlb_std) + " rad (limit " +
+             std::to_string(options.max_tilt_std) + ")";
+  }
+  return {};
+}
+
+// Solves with the tilt angles free, relinearising the rows at the angles and
+// the environment pivot found, until they stop moving. At the end the pivot
+// is the refined point named by tilt_pivot, so that point's coordinates are
+// the same in the tilted environment and in W.
+RefinementResult refine_tilted(const std::vector<StateModel>& states,
+                               const std::vector<std::vector<PoseMatrix>>& poses,
+                               const EstimationResult& start, const PoseCovarianceAt& noise,
+                               const RefinementOptions& options, refinement::TiltModel tilt) {
+  RefinementResult r;
+  double moved = 0.0;
+  for (int round = 1; round <= kMaxTiltRounds; ++round) {
+    std::map<std::string, double> solved;
+    r = refine_at(states, poses, start, noise, options, tilt, &solved);
+    r.tilt_rounds = round;
+    // A round that stopped short (far from the linearisation point the
+    // linearised rows are off, and the solver can crawl) still gives the next
+    // point; only the last round's result is the answer.
+    const bool stopped_short = !r.converged && round < kMaxTiltRounds &&
+                               solved.count(refinement::kTiltNames[tilt.free[0] ? 0 : 2]);
+    if (!stopped_short && !tilt_trouble(r, tilt, options).empty()) return r;
+    // moved: the largest change in units of the settling tolerance (in the
+    // rounds that stopped short, of its value: they always go on).
+    moved = stopped_short ? std::numeric_limits<double>::infinity() : 0.0;
+    const auto change = [&](const std::string& name, double& at) {
+      const auto it = r.parameters.find(name);
+      const auto s = solved.find(name);
+      if (s == solved.end()) return;  // not refined: it stays
+      if (it != r.parameters.end())
+        moved =
+            std::max(moved, std::abs(s->second - at) / (kSettledShareOfStd * it->second.crlb_std));
+      at = s->second;
+    };
+    for (std::size_t k = 0; k < refinement::kTiltAngles; ++k)
+      if (tilt.free[k]) change(refinement::kTiltNames[k], tilt.angles[k]);
+    if (tilt.free[2] || tilt.free[3])
+      for (int a = 0; a < 3; ++a)
+        change(options.tilt_pivot[static_cast<std::size_t>(a)], tilt.pivot(a));
+    if (!(moved >= 1.0)) return r;
+  }
+  r.notes.push_back("the tilt angles had not settled after " + std::to_string(kMaxTiltRounds) +
+                    " rounds of relinearisation (last change " + std::to_string(moved) +
+                    " x the tolerance)");
+  return r;
+}
+
+}  // namespace
+
+RefinementResult refine(const std::vector<StateModel>& states,
+                        const std::vector<std::vector<PoseMatrix>>& poses,
+                        const EstimationResult& start, const PoseCovarianceAt& noise,
+                        const RefinementOptions& options) {
+  if (!options.grasp_tilt && !options.environment_tilt)
+    return refine_at(states, poses, start, noise, options, {});
+  std::vector<std::string> notes;
+  refinement::TiltModel tilt;
+  tilt.free = {options.grasp_tilt, options.grasp_tilt, options.environment_tilt,
+               options.environment_tilt};
+  if (options.environment_tilt) {
+    std::string missing;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto it = start.parameters.find(options.tilt_pivot[a]);
+      if (it == start.parameters.end())
+        missing += (missing.empty() ? "" : ", ") + options.tilt_pivot[a];
+      else
+        tilt.pivot(static_cast<Eigen::Index>(a)) = it->second.value;
+    }
+    if (!missing.empty()) {
+      notes.push_back("environment tilt not refined: the pivot's parameters (" + missing +
+                      ") have no two-pass value");
+      tilt.free[2] = tilt.free[3] = false;
+    }
+  }
+  // The requested model, then (when both were asked for) each tilt alone,
+  // then the rigid model: the first whose angles the data determines.
+  std::vector<refinement::TiltModel> candidates = {tilt};
+  if (tilt.free[0] && tilt.free[2]) {
+    refinement::TiltModel grasp_only = tilt, environment_only = tilt;
+    grasp_only.free[2] = grasp_only.free[3] = false;
+    environment_only.free[0] = environment_only.free[1] = false;
+    candidates.push_back(grasp_only);
+    candidates.push_back(environment_only);
+  }
+  for (const refinement::TiltModel& candidate : candidates) {
+    if (!candidate.any_free()) continue;
+    RefinementResult r = refine_tilted(states, poses, start, noise, options, candidate);
+    const std::string why = tilt_trouble(r, candidate, options);
+    if (why.empty()) {
+      r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
+      return r;
+    }
+    std::string which;
+    for (std::size_t k = 0; k < refinement::kTiltAngles; k += 2)
+      if (candidate.free[k])
+        which += std::string(which.empty() ? "" : " and ") + (k == 0 ? "grasp" : "environment");
+    notes.push_back("refined without the " + which + " tilt: " + why);
+  }
+  RefinementResult rigid = refine_at(states, poses, start, noise, options, {});
+  rigid.notes.insert(rigid.notes.begin(), notes.begin(), notes.end());
+  return rigid;
 }
 
 }  // namespace contactid

@@ -13,15 +13,24 @@ namespace contactid::refinement {
 /// defined where a row happens to be insensitive to the pose.
 inline constexpr double kCovarianceFloor = 1e-12;
 
-/// `y` has one entry per column of s.A; `out` one per row.
+/// `y` has one entry per column of s.A; `tilt` one per s.tilts (the angles'
+/// values; may be null when s.tilts is empty); `out` one per row. The noise
+/// directions d_k are held at the rows' own tilt (a degree moves them by
+/// ~2%, and refine() relinearises there).
 template <typename T>
-void whitened_residual(const SampleRows& s, const T* y, T* out) {
+void whitened_residual(const SampleRows& s, const T* y, const T* tilt, T* out) {
   using std::sqrt;
   const Eigen::Index m = s.A.rows(), n = s.A.cols();
   T e[kMaxSampleRows], d[6][kMaxSampleRows], L[kMaxSampleRows][kMaxSampleRows];
   for (Eigen::Index i = 0; i < m; ++i) {
     e[i] = T(s.b(i));
     for (Eigen::Index j = 0; j < n; ++j) e[i] -= s.A(i, j) * y[j];
+    for (std::size_t k = 0; k < s.tilts.size(); ++k) {
+      const TiltColumn& c = s.tilts[k];
+      T moved = T(c.db(i));
+      for (Eigen::Index j = 0; j < n; ++j) moved -= c.dA(i, j) * y[j];
+      e[i] += (tilt[k] - T(c.at)) * moved;
+    }
     for (std::size_t k = 0; k < 6; ++k) {
       d[k][i] = T(s.db[k](i));
       for (Eigen::Index j = 0; j < n; ++j) d[k][i] -= s.dA[k](i, j) * y[j];

@@ -51,6 +51,7 @@ class NetworkCheck {
         check_reachable();
     }
     check_circle_fit();
+    check_tilt_pivot();
   }
 
  private:
@@ -198,6 +199,25 @@ class NetworkCheck {
                         "parameter '" + *name + "' is already a result of this circle fit");
       seen.push_back(*name);
     }
+  }
+
+  void check_tilt_pivot() {
+    const RefinementSettings& r = config_.estimation.refinement;
+    if (config_.lines.count("parameters") != 0 && !usable("parameters")) return;
+    const std::string path = "estimation.refinement.tilt_pivot";
+    if (r.environment_tilt && r.tilt_pivot.empty()) {
+      const std::string at = "estimation.refinement.environment_tilt";
+      problems_.error(line(at), at,
+                      "needs tilt_pivot: the parameters of the point the environment turns "
+                      "about (e.g. [hole_center_x, hole_center_y, surface_height])");
+      return;
+    }
+    const std::vector<std::string> parameters = names_of(config_.parameters);
+    for (const std::string& name : r.tilt_pivot)
+      if (!contains(parameters, name))
+        problems_.error(line(path), path,
+                        "unknown parameter '" + name +
+                            "'; declared under parameters: " + join_names(parameters));
   }
 
   ProblemList& problems_;

@@ -69,11 +69,25 @@ void read_circle_fit(Context& ctx, const Entry& section, EstimationSettings& out
 }
 
 void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out) {
-  static const std::vector<std::string> keys = {"enabled", "huber_scale", "max_iterations",
-                                                "misfit_limit"};
+  static const std::vector<std::string> keys = {"enabled",      "huber_scale", "max_iterations",
+                                                "misfit_limit", "grasp_tilt",  "environment_tilt",
+                                                "tilt_pivot"};
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
     if (e.key == "enabled") {
       if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.enabled = *b;
+    } else if (e.key == "grasp_tilt") {
+      if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.grasp_tilt = *b;
+    } else if (e.key == "environment_tilt") {
+      if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.environment_tilt = *b;
+    } else if (e.key == "tilt_pivot") {
+      if (auto names = read_name_list(ctx, e.value, e.line, e.path)) {
+        if (names->size() != 3)
+          ctx.problems.error(e.line, e.path,
+                             "expected the names of 3 parameters (the pivot's x, y and z), not " +
+                                 std::to_string(names->size()));
+        else
+          for (const Item& item : *names) out.tilt_pivot.push_back(item.name);
+      }
     } else if (e.key == "huber_scale") {
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x >= 0.0; },

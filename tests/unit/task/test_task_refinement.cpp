@@ -21,6 +21,9 @@ constexpr const char* kEnabled = "    enabled: true";
 constexpr const char* kHuber = "    huber_scale: 3.0";
 constexpr const char* kIterations = "    max_iterations: 100";
 constexpr const char* kMisfit = "    misfit_limit: 4.0";
+constexpr const char* kGraspTilt = "    grasp_tilt: false";
+constexpr const char* kEnvironmentTilt = "    environment_tilt: false";
+constexpr const char* kPivot = "    tilt_pivot: [hole_center_x, hole_center_y, surface_height]";
 
 /// The example without its refinement block (the defaults apply).
 std::string without_refinement_block() {
@@ -107,10 +110,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{kIterations, "    max_iteration: 100",
                  "estimation.refinement.max_iteration: unknown key 'max_iteration'; did you mean "
                  "'max_iterations'? (allowed: enabled, huber_scale, max_iterations, "
-                 "misfit_limit)"},
+                 "misfit_limit, grasp_tilt, environment_tilt, tilt_pivot)"},
         BadValue{kMisfit, "    misfit_limit: 1.0",
                  "estimation.refinement.misfit_limit: must be above 1 (chi2/dof is 1 when the "
                  "noise model holds) (got 1)"},
+        BadValue{kPivot, "    tilt_pivot: [hole_center_x, hole_center_y]",
+                 "estimation.refinement.tilt_pivot: expected the names of 3 parameters (the "
+                 "pivot's x, y and z), not 2"},
+        BadValue{kPivot, "    tilt_pivot: [hole_center_x, hole_center_y, table_height]",
+                 "estimation.refinement.tilt_pivot: unknown parameter 'table_height'; declared "
+                 "under parameters: peg_radius, peg_length, surface_height, hole_center_x, "
+                 "hole_center_y, hole_radius"},
+        BadValue{kGraspTilt, "    grasp_tilt: sometimes", "estimation.refinement.grasp_tilt"},
         BadValue{kIterations, "    solver: dense",
                  "estimation.refinement.solver: unknown key 'solver'"}),
     [](const testing::TestParamInfo<BadValue>& info) {
@@ -132,6 +143,29 @@ TEST(TaskRefinement, EveryBadValueOfTheBlockIsReportedInOnePass) {
   EXPECT_EQ(test::problem_count(f->what), 2u) << f->what;
   EXPECT_PROBLEM(f, line_with(text, "enabled: maybe"), "estimation.refinement.enabled");
   EXPECT_PROBLEM(f, line_with(text, "huber_scale: -1"), "estimation.refinement.huber_scale");
+}
+
+TEST(TaskRefinement, TheTiltsAreReadAndReachTheOptions) {
+  std::string text = replaced(example_text(), kGraspTilt, "    grasp_tilt: true");
+  text = replaced(text, kEnvironmentTilt, "    environment_tilt: true");
+  const TaskConfig c = parse_task_config(text, "x.yaml");
+  const RefinementOptions o = refinement_options(c);
+  EXPECT_TRUE(o.grasp_tilt);
+  EXPECT_TRUE(o.environment_tilt);
+  EXPECT_EQ(o.tilt_pivot[0], "hole_center_x");
+  EXPECT_EQ(o.tilt_pivot[2], "surface_height");
+  // Off in the example.
+  const RefinementOptions rigid = refinement_options(parse_task_config(example_text(), "x.yaml"));
+  EXPECT_FALSE(rigid.grasp_tilt || rigid.environment_tilt);
+}
+
+TEST(TaskRefinement, AnEnvironmentTiltNeedsItsPivot) {
+  std::string text = replaced(example_text(), kEnvironmentTilt, "    environment_tilt: true");
+  text =
+      replaced(text, std::string(kPivot) + "  # the point the environment tilt turns about\n", "");
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, "environment_tilt: true"),
+                 "estimation.refinement.environment_tilt: needs tilt_pivot");
 }
 
 TEST(TaskRefinementOptions, AreMadeFromTheTask) {

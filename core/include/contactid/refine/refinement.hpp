@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <functional>
 #include <map>
 #include <string>
@@ -53,6 +54,17 @@ struct RefinementOptions {
   /// Plausibility bounds by name (as EstimationOptions::bounds): a state of
   /// the start outside them does not take part.
   std::map<std::string, std::pair<double, double>> bounds;
+  /// Relaxed assumptions (the paper's 3 and 4): the held object's axis turned
+  /// from G's z by two angles (grasp_tilt_x, grasp_tilt_y), and the
+  /// environment turned from W's axes by two more (environment_tilt_x, _y)
+  /// about the point named by tilt_pivot, the parameters of its x, y, z
+  /// (e.g. the hole centre on the surface). Radians, refined with the rest
+  /// and reported beside it; a tilt the data does not determine (condition
+  /// number, or a Cramér-Rao std above max_tilt_std) is dropped with a note.
+  bool grasp_tilt = false;
+  bool environment_tilt = false;
+  std::array<std::string, 3> tilt_pivot;
+  double max_tilt_std = 0.01745;  ///< radians (1 degree)
 };
 
 struct RefinedParameter {
@@ -80,6 +92,9 @@ struct RefinementResult {
   /// degrees of freedom; when chi2 is beyond its 3-sigma range the noise
   /// model is too optimistic and the stds are scaled by sqrt(chi2 / dof).
   double chi2 = 0.0, dof = 0.0, std_scale = 1.0;
+  /// With tilts: how many times the problem was solved, relinearised at the
+  /// angles found (0 for the rigid model).
+  int tilt_rounds = 0;
   std::vector<std::string> notes;
 };
 

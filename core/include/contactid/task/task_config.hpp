@@ -149,6 +149,13 @@ struct RefinementSettings {
   double huber_scale = 3.0;   ///< noise stds per sample, >= 0; 0: plain least squares
   int max_iterations = 100;   ///< Ceres iterations, >= 1
   double misfit_limit = 4.0;  ///< chi2/dof beyond which the models do not fit, > 1
+  /// Relaxed assumptions (RefinementOptions): the held object's axis and the
+  /// environment's axes tilted by angles the refinement estimates.
+  bool grasp_tilt = false;
+  bool environment_tilt = false;
+  /// Parameters whose values are the environment tilt's pivot x, y, z; needed
+  /// with environment_tilt.
+  std::vector<std::string> tilt_pivot;
 };
 
 struct EstimationSettings {
