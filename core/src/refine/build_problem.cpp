@@ -90,10 +90,9 @@ class Builder {
 // ~eps |b| / h (1e-10 of the derivative), truncation ~h^2.
 constexpr double kTiltStep = 1e-6;
 
-// The rows' derivatives by each free tilt angle at the sample's (measured)
-// pose turned by the tilt; false
-// where a perturbed pose changes the number of rows (the model is undefined
-// nearby).
+// The rows' derivatives by each free tilt angle at the sample's measured
+// pose turned by the tilt; false where a perturbed pose changes the number of
+// rows (the model is undefined nearby).
 bool add_tilt_columns(const StateModel& state, const PoseMatrix& pose, const TiltModel& tilt,
                       const std::array<std::size_t, kTiltAngles>& blocks, Eigen::Index rows,
                       SampleRows& sample) {

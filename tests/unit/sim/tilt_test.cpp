@@ -61,6 +61,30 @@ void expect_identical(const Trajectory& a, const Trajectory& b) {
   }
 }
 
+// The busy insertion simulated upright and with the tilts (degrees), and
+// the rotations and pivot the conventions make of them.
+struct TiltedPair {
+  SimResult upright, tilted;
+  Eigen::Matrix3d R_g, R_e;
+  Eigen::Vector3d c;
+};
+
+TiltedPair tilted_pair(double grasp_x_deg, double grasp_y_deg, double hole_x_deg,
+                       double hole_y_deg) {
+  SimConfig tilted = busy_config();
+  tilted.grasp_tilt_x = grasp_x_deg * kDeg;
+  tilted.grasp_tilt_y = grasp_y_deg * kDeg;
+  tilted.hole_tilt_x = hole_x_deg * kDeg;
+  tilted.hole_tilt_y = hole_y_deg * kDeg;
+  TiltedPair out{simulate(busy_config()),
+                 simulate(tilted),
+                 exp_so3({tilted.grasp_tilt_x, tilted.grasp_tilt_y, 0.0}),
+                 exp_so3({tilted.hole_tilt_x, tilted.hole_tilt_y, 0.0}),
+                 {tilted.hole_center_x, tilted.hole_center_y, tilted.surface_height}};
+  EXPECT_EQ(out.upright.exact.size(), out.tilted.exact.size());
+  return out;
+}
+
 TEST(SimTilt, ExplicitZeroTiltsGiveTheDefaultOutputExactly) {
   const SimConfig defaults = busy_config();
   SimConfig zeros = busy_config();
@@ -77,13 +101,9 @@ TEST(SimTilt, ExplicitZeroTiltsGiveTheDefaultOutputExactly) {
 }
 
 TEST(SimTilt, GraspTiltKeepsThePegAxisAndPositionOfTheUntiltedRun) {
-  const SimConfig upright = busy_config();
-  SimConfig tilted = busy_config();
-  tilted.grasp_tilt_x = 2.0 * kDeg;
-  tilted.grasp_tilt_y = -5.0 * kDeg;
-  const Eigen::Matrix3d R_g = exp_so3({tilted.grasp_tilt_x, tilted.grasp_tilt_y, 0.0});
-  const SimResult a = simulate(upright);
-  const SimResult b = simulate(tilted);
+  const TiltedPair run = tilted_pair(2.0, -5.0, 0.0, 0.0);
+  const SimResult &a = run.upright, &b = run.tilted;
+  const Eigen::Matrix3d& R_g = run.R_g;
   ASSERT_EQ(a.exact.size(), b.exact.size());
   const Eigen::Vector3d ez = Eigen::Vector3d::UnitZ();
   double largest_tool_z_change = 0.0;
@@ -109,14 +129,10 @@ TEST(SimTilt, GraspTiltKeepsThePegAxisAndPositionOfTheUntiltedRun) {
 }
 
 TEST(SimTilt, HoleTiltTurnsEveryPoseAboutTheHoleCentreOnTheSurface) {
-  const SimConfig upright = busy_config();
-  SimConfig tilted = busy_config();
-  tilted.hole_tilt_x = 4.0 * kDeg;
-  tilted.hole_tilt_y = -3.0 * kDeg;
-  const Eigen::Matrix3d R_e = exp_so3({tilted.hole_tilt_x, tilted.hole_tilt_y, 0.0});
-  const Eigen::Vector3d c(tilted.hole_center_x, tilted.hole_center_y, tilted.surface_height);
-  const SimResult a = simulate(upright);
-  const SimResult b = simulate(tilted);
+  const TiltedPair run = tilted_pair(0.0, 0.0, 4.0, -3.0);
+  const SimResult &a = run.upright, &b = run.tilted;
+  const Eigen::Matrix3d& R_e = run.R_e;
+  const Eigen::Vector3d& c = run.c;
   ASSERT_EQ(a.exact.size(), b.exact.size());
   for (std::size_t i = 0; i < a.exact.size(); ++i) {
     const PoseMatrix in_e = to_matrix(a.exact.samples[i]);
@@ -137,17 +153,10 @@ TEST(SimTilt, HoleTiltTurnsEveryPoseAboutTheHoleCentreOnTheSurface) {
 }
 
 TEST(SimTilt, BothTiltsComposeAsTheConventionsSay) {
-  const SimConfig upright = busy_config();
-  SimConfig tilted = busy_config();
-  tilted.hole_tilt_x = -6.0 * kDeg;
-  tilted.hole_tilt_y = 1.0 * kDeg;
-  tilted.grasp_tilt_x = 3.0 * kDeg;
-  tilted.grasp_tilt_y = 7.0 * kDeg;
-  const Eigen::Matrix3d R_e = exp_so3({tilted.hole_tilt_x, tilted.hole_tilt_y, 0.0});
-  const Eigen::Matrix3d R_g = exp_so3({tilted.grasp_tilt_x, tilted.grasp_tilt_y, 0.0});
-  const Eigen::Vector3d c(tilted.hole_center_x, tilted.hole_center_y, tilted.surface_height);
-  const SimResult a = simulate(upright);
-  const SimResult b = simulate(tilted);
+  const TiltedPair run = tilted_pair(3.0, 7.0, -6.0, 1.0);
+  const SimResult &a = run.upright, &b = run.tilted;
+  const Eigen::Matrix3d &R_e = run.R_e, &R_g = run.R_g;
+  const Eigen::Vector3d& c = run.c;
   ASSERT_EQ(a.exact.size(), b.exact.size());
   for (std::size_t i = 0; i < a.exact.size(); ++i) {
     const PoseMatrix in_e = to_matrix(a.exact.samples[i]);
