@@ -1,7 +1,7 @@
 # The estimator's pieces other than main() live in a library the tests link.
 add_library(contactid_estimate_lib STATIC src/task_binding.cpp src/result_output.cpp
   src/segmentation_output.cpp src/report_launch.cpp src/outlier_report.cpp
-  src/stream_mode.cpp src/stream_json.cpp)
+  src/stream_mode.cpp src/stream_json.cpp src/tilt_search_output.cpp)
 target_include_directories(contactid_estimate_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(contactid_estimate_lib
   PUBLIC contactid_core contactid_registry nlohmann_json::nlohmann_json)

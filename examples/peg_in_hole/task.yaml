@@ -68,3 +68,5 @@ estimation:                     # estimates over whole segments, once they are k
     grasp_tilt: false           # true: also estimate the peg axis' tilt from G's z (2 angles, radians)
     environment_tilt: false     # true: also estimate the hole and surface tilt (2 angles) about tilt_pivot
     tilt_pivot: [hole_center_x, hole_center_y, surface_height]  # the point the environment tilt turns about
+    tilt_search_deg: 0          # > 0 with a tilt: first search the tilts' start on a grid of +-this (degrees)
+    tilt_search_step_deg: 1     # the grid's step (degrees), halved twice about the best cell

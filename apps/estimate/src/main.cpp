@@ -14,6 +14,7 @@
 #include "contactid/app/segmentation_output.hpp"
 #include "contactid/app/stream_mode.hpp"
 #include "contactid/app/task_binding.hpp"
+#include "contactid/app/tilt_search_output.hpp"
 #include "contactid/errors.hpp"
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/io/pose_io.hpp"
@@ -101,7 +102,8 @@ app::RefinementReport refine_result(const TaskConfig& task, const std::vector<St
                                     const std::vector<std::vector<PoseMatrix>>& poses,
                                     const EstimationResult& result,
                                     const std::optional<SegmentationOutcome>& outcome,
-                                    const robot::JointInputs* joint_noise) {
+                                    const robot::JointInputs* joint_noise,
+                                    const RefinementOptions& options) {
   app::RefinementReport report;
   if (joint_noise && joint_noise->joint_std && joint_noise->noise) {
     // Encoder noise through the arm: each sample's own 6 x 6 covariance, not
@@ -114,7 +116,7 @@ app::RefinementReport refine_result(const TaskConfig& task, const std::vector<St
       return robot::pose_covariance(j.chain, j.logs.at(input).sample(sample), *j.joint_std);
     };
     try {
-      report.result = refine(states, poses, result, covariance, refinement_options(task));
+      report.result = refine(states, poses, result, covariance, options);
     } catch (const std::invalid_argument& e) {
       report.skipped = e.what();
     }
@@ -138,7 +140,7 @@ app::RefinementReport refine_result(const TaskConfig& task, const std::vector<St
     return report;
   }
   try {
-    report.result = refine(states, poses, result, report.noise, refinement_options(task));
+    report.result = refine(states, poses, result, report.noise, options);
   } catch (const std::invalid_argument& e) {
     report.skipped = e.what();
   }
@@ -201,6 +203,10 @@ int run(const Options& opt) {
   std::optional<SegmentationOutcome> outcome;
   std::optional<Agreement> agreement;
   std::set<std::string> contacts;
+  std::optional<TiltSearchResult> tilt_search;
+  nlohmann::json extra_search;
+  std::vector<std::vector<PoseMatrix>> model_poses;
+  RefinementOptions refinement_start = refinement_options(task);
   if (opt.use_labels) {
     result = estimate_segments(states, poses, segments_from_labels(inputs), options);
   } else {
@@ -209,7 +215,20 @@ int run(const Options& opt) {
         std::cerr << "warning: " << *warning << '\n';
     const SegmentationSetup setup = segmentation_setup(task, states, options);
     contacts = app::contact_states(setup);
-    outcome = segment_and_estimate(setup, poses);
+    const auto search_options = tilt_search_options(task);
+    if (search_options && task.estimation.refinement.enabled) {
+      tilt_search = search_tilt(setup, poses, refinement_options(task), *search_options);
+      extra_search = app::tilt_search_json(*tilt_search);
+    }
+    if (tilt_search && tilt_search->found) {
+      // The search's segmentation and estimate are in the tilted axes; so
+      // are the report's per-window estimates.
+      outcome = std::move(tilt_search->outcome);
+      model_poses = untilted_poses(poses, tilt_search->angles, tilt_search->pivot);
+      refinement_start.initial_tilt = tilt_search->angles;
+    } else {
+      outcome = segment_and_estimate(setup, poses);
+    }
     result = outcome->estimate;
     if (std::all_of(inputs.begin(), inputs.end(),
                     [](const Trajectory& t) { return t.has_labels(); })) {
@@ -217,8 +236,10 @@ int run(const Options& opt) {
       for (const auto& t : inputs) labels.push_back(t.labels);
       agreement = compare_segmentations(outcome->states, labels);
     }
-    extra = app::segmentation_json(*outcome, setup.method, poses, agreement, contacts,
-                                   task.segmentation.window);
+    extra =
+        app::segmentation_json(*outcome, setup.method, model_poses.empty() ? poses : model_poses,
+                               agreement, contacts, task.segmentation.window);
+    if (tilt_search) extra["tilt_search"] = std::move(extra_search);
   }
 
   extra["outliers"] = app::outliers_json(screen, inputs);
@@ -227,7 +248,7 @@ int run(const Options& opt) {
   std::optional<app::RefinementReport> refinement;
   if (task.estimation.refinement.enabled) {
     refinement = refine_result(task, states, poses, result, outcome,
-                               joints && noise_from_joints ? &*joints : nullptr);
+                               joints && noise_from_joints ? &*joints : nullptr, refinement_start);
     extra["refinement"] = app::refinement_json(*refinement, result);
     if (!refinement->skipped.empty())
       std::cerr << "note: joint refinement skipped: " << refinement->skipped << '\n';
@@ -263,6 +284,7 @@ int run(const Options& opt) {
   for (const auto& p : task.parameters) order.push_back(p.name);
   std::optional<std::map<std::string, double>> truth;
   if (!opt.truth.empty()) truth = app::read_truth(opt.truth);
+  if (tilt_search) app::print_tilt_search(std::cout, *tilt_search);
   app::print_summary(std::cout, reported, order, truth);
   if (refinement)
     app::print_refinement_summary(std::cout, *refinement, result, order, truth);

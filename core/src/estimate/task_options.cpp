@@ -1,6 +1,8 @@
 #include "contactid/estimate/task_options.hpp"
 
+#include <algorithm>
 #include <limits>
+#include <numbers>
 
 #include "contactid/task/sample_durations.hpp"
 
@@ -64,6 +66,18 @@ RefinementOptions refinement_options(const TaskConfig& task) {
     o.tilt_pivot[a] = task.estimation.refinement.tilt_pivot[a];
   o.max_std = task.estimation.max_std;
   o.bounds = parameter_bounds(task);
+  return o;
+}
+
+std::optional<TiltSearchOptions> tilt_search_options(const TaskConfig& task) {
+  const RefinementSettings& r = task.estimation.refinement;
+  if (!(r.environment_tilt || r.grasp_tilt) || !(r.tilt_search_deg > 0.0)) return std::nullopt;
+  constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
+  TiltSearchOptions o;
+  o.range = r.tilt_search_deg * kRadiansPerDegree;
+  o.step = std::min(r.tilt_search_step_deg, r.tilt_search_deg) * kRadiansPerDegree;
+  o.environment = r.environment_tilt;
+  o.grasp = r.grasp_tilt;
   return o;
 }
 

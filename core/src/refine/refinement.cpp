@@ -442,6 +442,8 @@ RefinementResult refine(const std::vector<StateModel>& states,
   tilt.free = {options.grasp_tilt, options.grasp_tilt, options.environment_tilt,
                options.environment_tilt};
   if (options.environment_tilt) {
+    tilt.angles[2] = options.initial_tilt[2];
+    tilt.angles[3] = options.initial_tilt[3];
     std::string missing;
     for (std::size_t a = 0; a < 3; ++a) {
       const auto it = start.parameters.find(options.tilt_pivot[a]);
@@ -454,7 +456,12 @@ RefinementResult refine(const std::vector<StateModel>& states,
       notes.push_back("environment tilt not refined: the pivot's parameters (" + missing +
                       ") have no two-pass value");
       tilt.free[2] = tilt.free[3] = false;
+      tilt.angles[2] = tilt.angles[3] = 0.0;
     }
+  }
+  if (options.grasp_tilt) {
+    tilt.angles[0] = options.initial_tilt[0];
+    tilt.angles[1] = options.initial_tilt[1];
   }
   // The requested model, then (when both were asked for) each tilt alone,
   // then the rigid model: the first whose angles the data determines.
@@ -463,6 +470,7 @@ RefinementResult refine(const std::vector<StateModel>& states,
     refinement::TiltModel grasp_only = tilt, environment_only = tilt;
     grasp_only.free[2] = grasp_only.free[3] = false;
     environment_only.free[0] = environment_only.free[1] = false;
+    environment_only.angles[0] = environment_only.angles[1] = 0.0;
     candidates.push_back(grasp_only);
     candidates.push_back(environment_only);
   }
@@ -480,7 +488,15 @@ RefinementResult refine(const std::vector<StateModel>& states,
         which += std::string(which.empty() ? "" : " and ") + (k == 0 ? "grasp" : "environment");
     notes.push_back("refined without the " + which + " tilt: " + why);
   }
-  RefinementResult rigid = refine_at(states, poses, start, noise, options, {});
+  // A start in a tilted environment's axes (a tilt search's) stays there:
+  // the rigid model of those axes, not of W's.
+  refinement::TiltModel held = tilt;
+  held.free = {};
+  held.angles[0] = held.angles[1] = 0.0;
+  if (held.angles[2] != 0.0 || held.angles[3] != 0.0)
+    notes.push_back("the environment tilt is held at its start (" + std::to_string(held.angles[2]) +
+                    ", " + std::to_string(held.angles[3]) + " rad)");
+  RefinementResult rigid = refine_at(states, poses, start, noise, options, held);
   rigid.notes.insert(rigid.notes.begin(), notes.begin(), notes.end());
   return rigid;
 }

@@ -205,6 +205,12 @@ class NetworkCheck {
     const RefinementSettings& r = config_.estimation.refinement;
     if (config_.lines.count("parameters") != 0 && !usable("parameters")) return;
     const std::string path = "estimation.refinement.tilt_pivot";
+    if (r.tilt_search_deg > 0.0 && !r.environment_tilt && !r.grasp_tilt) {
+      const std::string at = "estimation.refinement.tilt_search_deg";
+      problems_.error(line(at), at,
+                      "searches a start for the tilts the refinement estimates, and none is: "
+                      "set environment_tilt or grasp_tilt: true");
+    }
     if (r.environment_tilt && r.tilt_pivot.empty()) {
       const std::string at = "estimation.refinement.environment_tilt";
       problems_.error(line(at), at,

@@ -69,9 +69,9 @@ void read_circle_fit(Context& ctx, const Entry& section, EstimationSettings& out
 }
 
 void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out) {
-  static const std::vector<std::string> keys = {"enabled",      "huber_scale", "max_iterations",
-                                                "misfit_limit", "grasp_tilt",  "environment_tilt",
-                                                "tilt_pivot"};
+  static const std::vector<std::string> keys = {
+      "enabled",          "huber_scale", "max_iterations",  "misfit_limit",        "grasp_tilt",
+      "environment_tilt", "tilt_pivot",  "tilt_search_deg", "tilt_search_step_deg"};
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
     if (e.key == "enabled") {
       if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.enabled = *b;
@@ -88,6 +88,16 @@ void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out
         else
           for (const Item& item : *names) out.tilt_pivot.push_back(item.name);
       }
+    } else if (e.key == "tilt_search_deg") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 0.0 && x <= 10.0; },
+              "must be from 0 (no search) to 10 degrees"))
+        out.tilt_search_deg = *v;
+    } else if (e.key == "tilt_search_step_deg") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 0.05 && x <= 10.0; },
+              "must be from 0.05 to 10 degrees"))
+        out.tilt_search_step_deg = *v;
     } else if (e.key == "huber_scale") {
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x >= 0.0; },

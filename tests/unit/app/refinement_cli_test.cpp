@@ -303,4 +303,56 @@ TEST(RefinementCli, ExactDataWithoutANoiseBlockSkipsTheRefinement) {
   EXPECT_NE(r.out.find("note: joint refinement skipped"), std::string::npos) << r.out;
 }
 
+TEST(RefinementCli, TheTiltSearchIsInResultJsonAndTheSummary) {
+  // A hole tilted by 1.5 deg, which the rigid pipeline does not segment; a
+  // small grid (+-2 deg at 1 deg, halved twice: 41 cells) finds it.
+  const std::string log = tmp("tilted.csv"), truth_file = tmp("truth.json");
+  const CliRun sim = run(CONTACTID_SIMULATE_EXE,
+                         "--insertions 3 --position-noise 5e-5 --orientation-noise-deg 0.05 "
+                         "--seed 4 --hole-tilt-x-deg 1.5 --output " +
+                             log + " --truth " + truth_file);
+  ASSERT_EQ(sim.code, 0) << sim.out;
+  std::string yaml = example_task_text();
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"environment_tilt: false", "environment_tilt: true"},
+        {"tilt_search_deg: 0 ", "tilt_search_deg: 2 "}}) {
+    const auto at = yaml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    yaml.replace(at, from.size(), to);
+  }
+  const std::string task = tmp("task.yaml");
+  std::ofstream(task) << yaml;
+  const CliRun r = run_estimate("--task " + task + " --input " + log + " --output " +
+                                tmp("R.json") + " --truth " + truth_file);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json j = read_json(tmp("R.json"));
+  ASSERT_TRUE(j.contains("tilt_search")) << j.dump(2);
+  const json& search = j["tilt_search"];
+  ASSERT_TRUE(search["found"].get<bool>()) << search["note"];
+  EXPECT_EQ(search["cells"].size(), 41u);
+  EXPECT_GE(search["polish_rounds"].get<int>(), 1);
+  EXPECT_EQ(search["pivot"].size(), 3u);
+  EXPECT_EQ(search["grasp_tilt_x"].get<double>(), 0.0);
+  const json truth = read_json(truth_file)["parameters"];
+  const json& ex = j["refinement"]["parameters"]["environment_tilt_x"];
+  EXPECT_LT(std::abs(ex["value"].get<double>() - truth["environment_tilt_x"].get<double>()),
+            3.0 * ex["std"].get<double>())
+      << ex.dump();
+  // The search's polish has the refined angles already; the refinement proper
+  // moves them by a fraction of their std.
+  EXPECT_LT(std::abs(ex["value"].get<double>() - search["environment_tilt_x"].get<double>()),
+            ex["std"].get<double>());
+  for (const char* name : kParameters) {
+    const json& p = j["parameters"][name];
+    EXPECT_EQ(p["source"], "refinement") << name;
+    EXPECT_LT(std::abs(p["value"].get<double>() - truth[name].get<double>()),
+              3.0 * p["std"].get<double>())
+        << name;
+  }
+  EXPECT_NE(r.out.find("tilt search (41 cells): start at grasp (0, 0) deg, environment ("),
+            std::string::npos)
+      << r.out;
+  EXPECT_GE(j["agreement"]["per_sample_in_contact"].get<double>(), 0.97);
+}
+
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <numbers>
 #include <ostream>
 
 #include "contactid/estimate/task_options.hpp"
@@ -24,6 +25,8 @@ constexpr const char* kMisfit = "    misfit_limit: 4.0";
 constexpr const char* kGraspTilt = "    grasp_tilt: false";
 constexpr const char* kEnvironmentTilt = "    environment_tilt: false";
 constexpr const char* kPivot = "    tilt_pivot: [hole_center_x, hole_center_y, surface_height]";
+constexpr const char* kSearch = "    tilt_search_deg: 0";
+constexpr const char* kSearchStep = "    tilt_search_step_deg: 1";
 
 /// The example without its refinement block (the defaults apply).
 std::string without_refinement_block() {
@@ -110,7 +113,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{kIterations, "    max_iteration: 100",
                  "estimation.refinement.max_iteration: unknown key 'max_iteration'; did you mean "
                  "'max_iterations'? (allowed: enabled, huber_scale, max_iterations, "
-                 "misfit_limit, grasp_tilt, environment_tilt, tilt_pivot)"},
+                 "misfit_limit, grasp_tilt, environment_tilt, tilt_pivot, tilt_search_deg, "
+                 "tilt_search_step_deg)"},
+        BadValue{kSearch, "    tilt_search_deg: 12",
+                 "estimation.refinement.tilt_search_deg: must be from 0 (no search) to 10 "
+                 "degrees (got 12)"},
+        BadValue{kSearchStep, "    tilt_search_step_deg: 0",
+                 "estimation.refinement.tilt_search_step_deg: must be from 0.05 to 10 degrees "
+                 "(got 0)"},
         BadValue{kMisfit, "    misfit_limit: 1.0",
                  "estimation.refinement.misfit_limit: must be above 1 (chi2/dof is 1 when the "
                  "noise model holds) (got 1)"},
@@ -166,6 +176,28 @@ TEST(TaskRefinement, AnEnvironmentTiltNeedsItsPivot) {
   const auto f = parse_failure(text);
   EXPECT_PROBLEM(f, line_with(text, "environment_tilt: true"),
                  "estimation.refinement.environment_tilt: needs tilt_pivot");
+}
+
+TEST(TaskRefinement, ATiltSearchNeedsTheEnvironmentTilt) {
+  const std::string text = replaced(example_text(), kSearch, "    tilt_search_deg: 3");
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, "tilt_search_deg: 3"),
+                 "estimation.refinement.tilt_search_deg: searches a start for the tilts the "
+                 "refinement estimates, and none is: set environment_tilt or grasp_tilt: true");
+}
+
+TEST(TaskRefinement, TheTiltSearchReachesItsOptionsInRadians) {
+  std::string text = replaced(example_text(), kEnvironmentTilt, "    environment_tilt: true");
+  EXPECT_FALSE(tilt_search_options(parse_task_config(text, "x.yaml")));  // 0: no search
+  text = replaced(text, kSearch, "    tilt_search_deg: 3");
+  text = replaced(text, kSearchStep, "    tilt_search_step_deg: 0.5");
+  const auto o = tilt_search_options(parse_task_config(text, "x.yaml"));
+  ASSERT_TRUE(o);
+  EXPECT_DOUBLE_EQ(o->range, 3.0 * std::numbers::pi / 180.0);
+  EXPECT_DOUBLE_EQ(o->step, 0.5 * std::numbers::pi / 180.0);
+  EXPECT_EQ(o->halvings, 2);
+  EXPECT_TRUE(o->environment);
+  EXPECT_FALSE(o->grasp);
 }
 
 TEST(TaskRefinementOptions, AreMadeFromTheTask) {

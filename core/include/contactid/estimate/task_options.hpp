@@ -4,6 +4,7 @@
 
 #include "contactid/estimate/labelled_estimation.hpp"
 #include "contactid/refine/refinement.hpp"
+#include "contactid/refine/tilt_search.hpp"
 #include "contactid/task/task_config.hpp"
 
 namespace contactid {
@@ -19,5 +20,10 @@ EstimationOptions estimation_options(const TaskConfig& task);
 /// `estimation:`, and the same bounds as estimation_options. Whether to refine
 /// at all (`enabled`) is the caller's to read.
 RefinementOptions refinement_options(const TaskConfig& task);
+
+/// `estimation.refinement.tilt_search_deg` and `_step_deg` in radians; empty
+/// when there is no search (0, the default, or no tilt refined); it searches
+/// the tilts the refinement estimates.
+std::optional<TiltSearchOptions> tilt_search_options(const TaskConfig& task);
 
 }  // namespace contactid

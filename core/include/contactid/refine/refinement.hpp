@@ -64,6 +64,11 @@ struct RefinementOptions {
   bool grasp_tilt = false;
   bool environment_tilt = false;
   std::array<std::string, 3> tilt_pivot;
+  /// Where the refined angles start (grasp x, y, environment x, y; radians),
+  /// e.g. from search_environment_tilt (tilt_search.hpp), whose start
+  /// `outcome` is then in the tilted environment's axes. Angles not refined
+  /// are zero whatever this says.
+  std::array<double, 4> initial_tilt{};
   double max_tilt_std = 0.01745;  ///< radians (1 degree)
 };
 

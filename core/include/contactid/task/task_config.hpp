@@ -156,6 +156,11 @@ struct RefinementSettings {
   /// Parameters whose values are the environment tilt's pivot x, y, z; needed
   /// with environment_tilt.
   std::vector<std::string> tilt_pivot;
+  /// With a tilt and automatic segmentation: search the tilts' start on a
+  /// grid of +-tilt_search_deg (0: no search) at tilt_search_step_deg before
+  /// refining (contactid/refine/tilt_search.hpp).
+  double tilt_search_deg = 0.0;
+  double tilt_search_step_deg = 1.0;
 };
 
 struct EstimationSettings {

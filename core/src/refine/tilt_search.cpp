@@ -1,0 +1,282 @@
+#include "contactid/refine/tilt_search.hpp"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "contactid/errors.hpp"
+#include "contactid/parallel/parallel_for.hpp"
+#include "tilt_model.hpp"
+
+namespace contactid {
+
+namespace {
+
+// How many times the whole grid is tried again at half the step when no
+// cell of it is plausible: at 1 deg, a tilt half-way between the cells can
+// be too far from all of them for the rigid model (measured: 0.5 / -1.12
+// deg, no circle at any cell of the 1 deg grid).
+constexpr int kCoarseHalvings = 1;
+
+Eigen::Vector3d mean_position(const std::vector<std::vector<PoseMatrix>>& poses) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::size_t count = 0;
+  for (const auto& input : poses)
+    for (const PoseMatrix& pose : input) {
+      sum += pose.p();
+      ++count;
+    }
+  return count ? Eigen::Vector3d(sum / static_cast<double>(count)) : sum;
+}
+
+// The pivot point's coordinates in a result, when all three have a value.
+std::optional<Eigen::Vector3d> pivot_of(const EstimationResult& result,
+                                        const std::array<std::string, 3>& names) {
+  Eigen::Vector3d c;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const auto it = result.parameters.find(names[a]);
+    if (it == result.parameters.end()) return std::nullopt;
+    c(static_cast<Eigen::Index>(a)) = it->second.value;
+  }
+  return c;
+}
+
+bool has_circle(const EstimationResult& result, const RefinementOptions& refinement) {
+  for (const std::string* name :
+       {&refinement.circle_center_x, &refinement.circle_center_y, &refinement.circle_radius})
+    if (!name->empty() && !result.parameters.count(*name)) return false;
+  return true;
+}
+
+struct Scored {
+  TiltCell cell;
+  SegmentationOutcome outcome;
+};
+
+// The rigid pipeline on the poses untilted by `angles` about `about`: any
+// point will do for scoring, since turning about another point differs by a
+// translation, which the rigid models' positions absorb.
+Scored score_cell(const SegmentationSetup& setup, const std::vector<std::vector<PoseMatrix>>& poses,
+                  const RefinementOptions& rigid, const std::array<double, 4>& angles,
+                  const Eigen::Vector3d& about) {
+  Scored s;
+  s.cell.angles = angles;
+  s.cell.log_likelihood = -std::numeric_limits<double>::infinity();
+  s.cell.misfit = std::numeric_limits<double>::quiet_NaN();
+  const auto untilted = untilted_poses(poses, angles, about);
+  try {
+    s.outcome = segment_and_estimate(setup, untilted);
+  } catch (const Error& e) {
+    s.cell.failure = std::string("segmentation: ") + e.what();
+    return s;
+  }
+  s.cell.log_likelihood = s.outcome.iterations.at(s.outcome.chosen_iteration).log_likelihood;
+  if (!has_circle(s.outcome.estimate, rigid)) {
+    s.cell.failure = "no circle";
+    return s;
+  }
+  try {
+    const RefinementResult r =
+        refine(setup.states, untilted, s.outcome.estimate, s.outcome.noise, rigid);
+    if (r.dof > 0) s.cell.misfit = r.chi2 / r.dof;
+    if (!r.identifiable || !r.converged)
+      s.cell.failure = "rigid refinement: " + r.reason;
+    else if (!r.fits)
+      s.cell.failure = "rigid refinement does not fit";
+    else
+      s.cell.plausible = true;
+  } catch (const std::invalid_argument& e) {
+    s.cell.failure = std::string("rigid refinement: ") + e.what();
+  }
+  return s;
+}
+
+// Plausible beats implausible, then the likelier segmentation; ties keep
+// the earlier cell, so the order of the grid decides and not the threads.
+bool better(const TiltCell& a, const TiltCell& b) {
+  if (a.plausible != b.plausible) return a.plausible;
+  return a.log_likelihood > b.log_likelihood;
+}
+
+// The grid search of one pair of angles (first: 0 grasp, 2 environment),
+// the others held at `held`.
+class PairSearch {
+ public:
+  PairSearch(const SegmentationSetup& setup, const std::vector<std::vector<PoseMatrix>>& poses,
+             const RefinementOptions& rigid, const Eigen::Vector3d& about,
+             std::vector<TiltCell>& cells)
+      : setup_(setup), poses_(poses), rigid_(rigid), about_(about), cells_(cells) {
+    // The cells share the threads; each cell's own pipeline runs on one.
+    one_thread_ = setup;
+    one_thread_.estimation.threads = 1;
+  }
+
+  std::optional<Scored> run(std::size_t first, const std::array<double, 4>& held,
+                            const TiltSearchOptions& options) {
+    std::optional<Scored> best;
+    const auto at = [&](double dx, double dy) {
+      std::array<double, 4> a = held;
+      a[first] += dx;
+      a[first + 1] += dy;
+      return a;
+    };
+    // The whole range at the step; while no cell is plausible, at half the
+    // step (the cells between the ones tried), kCoarseHalvings times.
+    double step = options.step;
+    for (int level = 0;; ++level) {
+      const int half = static_cast<int>(std::floor(options.range / step + 1e-9));
+      std::vector<std::array<double, 4>> grid;
+      for (int i = -half; i <= half; ++i)
+        for (int j = -half; j <= half; ++j)
+          if (level == 0 || i % 2 != 0 || j % 2 != 0) grid.push_back(at(i * step, j * step));
+      score(grid, best);
+      if (best->cell.plausible || level == kCoarseHalvings) break;
+      step /= 2.0;
+    }
+    for (int h = 0; h < options.halvings; ++h) {
+      step /= 2.0;
+      const std::array<double, 4> centre = best->cell.angles;
+      std::vector<std::array<double, 4>> grid;
+      for (int i = -1; i <= 1; ++i)
+        for (int j = -1; j <= 1; ++j)
+          if (i != 0 || j != 0) {
+            std::array<double, 4> a = centre;
+            a[first] += i * step;
+            a[first + 1] += j * step;
+            grid.push_back(a);
+          }
+      score(grid, best);
+    }
+    return best;
+  }
+
+ private:
+  void score(const std::vector<std::array<double, 4>>& grid, std::optional<Scored>& best) {
+    std::vector<Scored> scored(grid.size());
+    parallel_for(grid.size(), setup_.estimation.threads, [&](std::size_t i) {
+      scored[i] = score_cell(one_thread_, poses_, rigid_, grid[i], about_);
+    });
+    for (Scored& s : scored) {
+      cells_.push_back(s.cell);
+      if (!best || better(s.cell, best->cell)) best = std::move(s);
+    }
+  }
+
+  const SegmentationSetup& setup_;
+  SegmentationSetup one_thread_;
+  const std::vector<std::vector<PoseMatrix>>& poses_;
+  const RefinementOptions& rigid_;
+  const Eigen::Vector3d about_;
+  std::vector<TiltCell>& cells_;
+};
+
+// Rounds of refining the tilts and segmenting again at the refined ones.
+constexpr int kMaxPolishRounds = 3;
+
+// The grid's cell is only near the tilts, and with both tilts searched one
+// after the other it can be far (the grasp's grid is scored with the
+// environment upright): the tilted refinement from it, and the segmentation again
+// at the angles it finds, until the segmentation stops changing.
+void polish(const SegmentationSetup& setup, const std::vector<std::vector<PoseMatrix>>& poses,
+            const RefinementOptions& refinement, const TiltSearchOptions& options,
+            TiltSearchResult& result) {
+  RefinementOptions tilted = refinement;
+  tilted.environment_tilt = options.environment;
+  tilted.grasp_tilt = options.grasp;
+  for (int round = 1; round <= kMaxPolishRounds; ++round) {
+    tilted.initial_tilt = result.angles;
+    RefinementResult r;
+    try {
+      r = refine(setup.states, poses, result.outcome.estimate, result.outcome.noise, tilted);
+    } catch (const std::invalid_argument&) {
+      return;
+    }
+    // A refinement that does not fit has not found the tilts: the start stays.
+    if (!r.identifiable || !r.converged || !r.fits) return;
+    std::array<double, 4> angles = result.angles;
+    for (std::size_t k = 0; k < refinement::kTiltAngles; ++k)
+      if (const auto it = r.parameters.find(refinement::kTiltNames[k]); it != r.parameters.end())
+        angles[k] = it->second.value;
+    Eigen::Vector3d pivot = result.pivot;
+    if (options.environment)
+      for (std::size_t a = 0; a < 3; ++a)
+        if (const auto it = r.parameters.find(refinement.tilt_pivot[a]); it != r.parameters.end())
+          pivot(static_cast<Eigen::Index>(a)) = it->second.value;
+    SegmentationOutcome again = segment_and_estimate(setup, untilted_poses(poses, angles, pivot));
+    const bool same = again.states == result.outcome.states;
+    result.angles = angles;
+    result.pivot = pivot;
+    result.outcome = std::move(again);
+    result.polish_rounds = round;
+    if (same) return;
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<PoseMatrix>> untilted_poses(
+    const std::vector<std::vector<PoseMatrix>>& poses, const std::array<double, 4>& angles,
+    const Eigen::Vector3d& pivot) {
+  std::vector<std::vector<PoseMatrix>> out;
+  out.reserve(poses.size());
+  for (const auto& input : poses) {
+    std::vector<PoseMatrix>& turned = out.emplace_back();
+    turned.reserve(input.size());
+    for (const PoseMatrix& pose : input)
+      turned.push_back(refinement::tilted_pose(pose, angles, pivot));
+  }
+  return out;
+}
+
+TiltSearchResult search_tilt(const SegmentationSetup& setup,
+                             const std::vector<std::vector<PoseMatrix>>& poses,
+                             const RefinementOptions& refinement,
+                             const TiltSearchOptions& options) {
+  if (!(options.range > 0.0) || !std::isfinite(options.range) || !(options.step > 0.0) ||
+      !std::isfinite(options.step) || options.halvings < 0)
+    throw std::invalid_argument("tilt search: the range and the step must be positive");
+  if (!options.environment && !options.grasp)
+    throw std::invalid_argument("tilt search: neither the environment nor the grasp tilt");
+  if (options.environment)
+    for (const std::string& name : refinement.tilt_pivot)
+      if (name.empty()) throw std::invalid_argument("tilt search: tilt_pivot is not set");
+  RefinementOptions rigid = refinement;
+  rigid.grasp_tilt = rigid.environment_tilt = false;
+  const Eigen::Vector3d about = mean_position(poses);
+
+  TiltSearchResult result;
+  PairSearch search(setup, poses, rigid, about, result.cells);
+  std::optional<Scored> best;
+  std::array<double, 4> angles{};
+  for (const std::size_t first : {std::size_t{0}, std::size_t{2}}) {
+    if (!(first == 2 ? options.environment : options.grasp)) continue;
+    best = search.run(first, angles, options);
+    if (!best->cell.plausible) {
+      result.note = std::string("no cell of the ") + (first == 2 ? "environment" : "grasp") +
+                    " tilt's grid gives a rigid model that fits (best: " + best->cell.failure + ")";
+      return result;
+    }
+    angles = best->cell.angles;
+  }
+
+  // The pivot in W: the best cell's point, seen untilted about `about`,
+  // turned back. Untilting about it instead puts the poses in the tilted
+  // environment's own axes, with the pivot where the refinement expects it.
+  result.pivot = about;
+  if (options.environment) {
+    const auto seen = pivot_of(best->outcome.estimate, refinement.tilt_pivot);
+    if (!seen) {
+      result.note = "the best cell's estimate has no value for the tilt pivot";
+      return result;
+    }
+    result.pivot = about + refinement::tilt_rotation(angles[2], angles[3]) * (*seen - about);
+  }
+  result.angles = angles;
+  result.outcome = segment_and_estimate(setup, untilted_poses(poses, angles, result.pivot));
+  result.found = true;
+  polish(setup, poses, refinement, options, result);
+  return result;
+}
+
+}  // namespace contactid

@@ -1,0 +1,249 @@
+// The environment tilt search: a hole tilted by degrees, where the rigid
+// pipeline loses the contact states and the circle, is found on a grid, and
+// the tilted refinement started there recovers the tilt and the geometry.
+#include "contactid/refine/tilt_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "contactid/estimate/task_options.hpp"
+#include "contactid/segment/agreement.hpp"
+#include "refine_support.hpp"
+#include "tilt_model.hpp"
+
+namespace contactid::test {
+namespace {
+
+sim::SimResult tilted(double grasp_x_deg, double grasp_y_deg, double hole_x_deg, double hole_y_deg,
+                      std::uint64_t seed) {
+  sim::SimConfig c;
+  c.position_noise = 0.05e-3;
+  c.orientation_noise = 0.05 * sim::kDeg;
+  c.seed = seed;
+  c.insertions = 3;
+  c.grasp_tilt_x = grasp_x_deg * sim::kDeg;
+  c.grasp_tilt_y = grasp_y_deg * sim::kDeg;
+  c.hole_tilt_x = hole_x_deg * sim::kDeg;
+  c.hole_tilt_y = hole_y_deg * sim::kDeg;
+  return sim::simulate(c);
+}
+
+sim::SimResult tilted_hole(double x_deg, double y_deg, std::uint64_t seed) {
+  return tilted(0.0, 0.0, x_deg, y_deg, seed);
+}
+
+TaskConfig tilt_task(bool environment = true, bool grasp = false) {
+  TaskConfig task = example_task();
+  task.estimation.refinement.environment_tilt = environment;
+  task.estimation.refinement.grasp_tilt = grasp;
+  return task;
+}
+
+// The rigid pipeline's answer fails: no circle, or a refinement that does
+// not fit (or is off by more than 5 std somewhere).
+bool rigid_pipeline_copes(const SegmentationSetup& setup,
+                          const std::vector<std::vector<PoseMatrix>>& poses,
+                          const RefinementOptions& options, const sim::SimResult& s) {
+  const SegmentationOutcome rigid = segment_and_estimate(setup, poses);
+  if (!rigid.estimate.parameters.count("hole_radius")) return false;
+  RefinementOptions rigid_options = options;
+  rigid_options.environment_tilt = rigid_options.grasp_tilt = false;
+  const RefinementResult r =
+      refine(setup.states, poses, rigid.estimate, rigid.noise, rigid_options);
+  if (!r.identifiable || !r.fits) return false;
+  for (const std::string& name : peg_parameters()) {
+    const auto it = r.parameters.find(name);
+    if (it == r.parameters.end() ||
+        std::abs(it->second.value - truth(s, name)) > 5.0 * it->second.std)
+      return false;
+  }
+  return true;
+}
+
+// The search's segmentation against the simulator's labels, over the
+// samples labelled a contact state (issue 3's measure, bar 97%).
+double contact_agreement(const TiltSearchResult& search, const sim::SimResult& s) {
+  return compare_segmentations(search.outcome.states, {s.trajectory.labels})
+      .fraction_over({"c1", "c2", "c23"});
+}
+
+// Every parameter of the peg and hole and the named angles within 3 std.
+void expect_within_3_std(const RefinementResult& r, const sim::SimResult& s,
+                         const std::vector<std::string>& angles) {
+  ASSERT_TRUE(r.identifiable) << r.reason;
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.fits) << r.chi2 / r.dof;
+  std::vector<std::string> names = peg_parameters();
+  names.insert(names.end(), angles.begin(), angles.end());
+  for (const std::string& name : names) {
+    ASSERT_TRUE(r.parameters.count(name)) << name;
+    const RefinedParameter& p = r.parameters.at(name);
+    EXPECT_LT(std::abs(p.value - truth(s, name)), 3.0 * p.std)
+        << name << ": " << p.value << " +- " << p.std << ", truth " << truth(s, name);
+  }
+}
+
+SegmentationSetup setup_for(const TaskConfig& task) {
+  EstimationOptions est = estimation_options(task);
+  est.window = 0;
+  est.threads = 2;
+  return segmentation_setup(task, task_states(task), est);
+}
+
+TiltSearchOptions grid(double range_deg, double step_deg) {
+  TiltSearchOptions o;
+  o.range = range_deg * sim::kDeg;
+  o.step = step_deg * sim::kDeg;
+  return o;
+}
+
+TEST(TiltSearch, UntiltingAboutAnotherPivotOnlyTranslates) {
+  // Why any pivot serves for scoring the cells: (R_e^T R, a + R_e^T (p - a))
+  // and the same about b differ by (I - R_e^T)(a - b) in position only.
+  const sim::SimResult s = tilted_hole(2.0, -1.0, 3);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const Eigen::Vector3d a(0.3, 0.05, 0.05), b(0.1, -0.2, 0.4);
+  const double x = 2.0 * sim::kDeg, y = -1.0 * sim::kDeg;
+  const auto pa = untilted_poses(poses, {0.0, 0.0, x, y}, a),
+             pb = untilted_poses(poses, {0.0, 0.0, x, y}, b);
+  const Eigen::Vector3d shift =
+      (Eigen::Matrix3d::Identity() - refinement::tilt_rotation(x, y).transpose()) * (a - b);
+  ASSERT_GT(shift.norm(), 1e-3);
+  for (std::size_t i = 0; i < poses[0].size(); i += 37) {
+    EXPECT_LT((pa[0][i].R() - pb[0][i].R()).norm(), 1e-14) << i;
+    EXPECT_LT((pa[0][i].p() - pb[0][i].p() - shift).norm(), 1e-14) << i;
+  }
+}
+
+TEST(TiltSearch, FindsAHoleTiltOfTwoDegreesAndTheRefinementRecoversEverything) {
+  // 1.8 and -1.1 deg: off the coarse 1 deg grid and off its halvings.
+  const sim::SimResult s = tilted_hole(1.8, -1.1, 5);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task();
+  const SegmentationSetup setup = setup_for(task);
+  RefinementOptions options = refinement_options(task);
+
+  EXPECT_FALSE(rigid_pipeline_copes(setup, poses, options, s))
+      << "the rigid pipeline copes with a 2 deg tilt: the search is moot";
+
+  const TiltSearchResult search = search_tilt(setup, poses, options, grid(2.0, 1.0));
+  ASSERT_TRUE(search.found) << search.note;
+  EXPECT_EQ(search.cells.size(), 25u + 8u + 8u);
+  EXPECT_GE(contact_agreement(search, s), 0.97);
+  // Within the last step (0.25 deg) of the truth (after the polish these
+  // are refined angles, closer still).
+  EXPECT_LE(std::abs(search.angles[2] - truth(s, "environment_tilt_x")), 0.25 * sim::kDeg);
+  EXPECT_LE(std::abs(search.angles[3] - truth(s, "environment_tilt_y")), 0.25 * sim::kDeg);
+  EXPECT_TRUE(search.outcome.estimate.circle);
+
+  EXPECT_EQ(search.angles[0], 0.0);
+  EXPECT_EQ(search.angles[1], 0.0);
+  EXPECT_GE(search.polish_rounds, 1);
+  options.initial_tilt = search.angles;
+  const RefinementResult r =
+      refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
+  expect_within_3_std(r, s, {"environment_tilt_x", "environment_tilt_y"});
+}
+
+TEST(TiltSearch, FindsAGraspTiltOfTwoDegreesAndTheRefinementRecoversEverything) {
+  // 2 deg of grasp tilt: the rigid first pass of c23 goes wrong, and there
+  // is no circle; the grasp's grid gives one.
+  const sim::SimResult s = tilted(1.7, -1.2, 0.0, 0.0, 9);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task(false, true);
+  const SegmentationSetup setup = setup_for(task);
+  RefinementOptions options = refinement_options(task);
+  EXPECT_FALSE(rigid_pipeline_copes(setup, poses, options, s));
+
+  TiltSearchOptions g = grid(2.0, 1.0);
+  g.environment = false;
+  g.grasp = true;
+  const TiltSearchResult search = search_tilt(setup, poses, options, g);
+  ASSERT_TRUE(search.found) << search.note;
+  EXPECT_EQ(search.angles[2], 0.0);
+  EXPECT_EQ(search.angles[3], 0.0);
+  EXPECT_GE(contact_agreement(search, s), 0.97);
+  EXPECT_LE(std::abs(search.angles[0] - truth(s, "grasp_tilt_x")), 0.25 * sim::kDeg);
+  EXPECT_LE(std::abs(search.angles[1] - truth(s, "grasp_tilt_y")), 0.25 * sim::kDeg);
+  EXPECT_TRUE(search.outcome.estimate.circle);
+  options.initial_tilt = search.angles;
+  const RefinementResult r =
+      refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
+  expect_within_3_std(r, s, {"grasp_tilt_x", "grasp_tilt_y"});
+}
+
+TEST(TiltSearch, AStartInTiltedAxesStaysThereWhenTheTiltIsDropped) {
+  // The start a search gives (two-pass in the tilted axes, initial_tilt at
+  // the tilt), with a Cramér-Rao limit no run meets: the environment tilt is
+  // dropped, and the rigid model is refined in the tilted axes, not in W's.
+  const sim::SimResult s = tilted_hole(2.0, -1.0, 11);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task();
+  const std::array<double, 4> angles = {0.0, 0.0, truth(s, "environment_tilt_x"),
+                                        truth(s, "environment_tilt_y")};
+  const Eigen::Vector3d pivot(truth(s, "hole_center_x"), truth(s, "hole_center_y"),
+                              truth(s, "surface_height"));
+  const EstimationResult start =
+      estimate_segments(task_states(task), untilted_poses(poses, angles, pivot),
+                        segments_from_labels({s.trajectory}), estimation_options(task));
+  ASSERT_TRUE(start.circle);
+  RefinementOptions options = refinement_options(task);
+  options.initial_tilt = angles;
+  options.max_tilt_std = 1e-12;
+  const RefinementResult r = refine(task_states(task), poses, start, default_noise(), options);
+  ASSERT_TRUE(r.identifiable) << r.reason;
+  EXPECT_TRUE(r.fits) << r.chi2 / r.dof;
+  EXPECT_FALSE(r.parameters.count("environment_tilt_x"));
+  ASSERT_FALSE(r.notes.empty());
+  bool held = false;
+  for (const std::string& note : r.notes)
+    held = held || note.find("the environment tilt is held at its start") != std::string::npos;
+  EXPECT_TRUE(held);
+  for (const std::string& name : peg_parameters()) {
+    ASSERT_TRUE(r.parameters.count(name)) << name;
+    const RefinedParameter& p = r.parameters.at(name);
+    EXPECT_LT(std::abs(p.value - truth(s, name)), 3.0 * p.std) << name;
+  }
+}
+
+TEST(TiltSearch, AGridThatMissesTheTiltSaysSo) {
+  // 3 deg of tilt, a grid of +-0.5 deg: no cell's rigid model fits, at the
+  // step (9 cells) nor at half of it (16 more).
+  const sim::SimResult s = tilted_hole(3.0, 0.0, 7);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task();
+  TiltSearchOptions coarse = grid(0.5, 0.5);
+  coarse.halvings = 0;
+  const TiltSearchResult search =
+      search_tilt(setup_for(task), poses, refinement_options(task), coarse);
+  EXPECT_FALSE(search.found);
+  EXPECT_EQ(search.cells.size(), 9u + 16u);
+  EXPECT_NE(search.note.find("no cell of the environment tilt's grid"), std::string::npos)
+      << search.note;
+  for (const TiltCell& c : search.cells) {
+    EXPECT_FALSE(c.plausible);
+    EXPECT_FALSE(c.failure.empty());
+  }
+}
+
+TEST(TiltSearch, RefusesAGridWithoutExtentAndAMissingPivot) {
+  const sim::SimResult s = tilted_hole(0.0, 0.0, 1);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task();
+  const SegmentationSetup setup = setup_for(task);
+  EXPECT_THROW(search_tilt(setup, poses, refinement_options(task), grid(0.0, 1.0)),
+               std::invalid_argument);
+  EXPECT_THROW(search_tilt(setup, poses, refinement_options(task), grid(2.0, std::nan(""))),
+               std::invalid_argument);
+  TiltSearchOptions nothing = grid(2.0, 1.0);
+  nothing.environment = false;
+  EXPECT_THROW(search_tilt(setup, poses, refinement_options(task), nothing), std::invalid_argument);
+  RefinementOptions no_pivot = refinement_options(task);
+  no_pivot.tilt_pivot = {};
+  EXPECT_THROW(search_tilt(setup, poses, no_pivot, grid(2.0, 1.0)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace contactid::test
