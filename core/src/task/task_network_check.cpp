@@ -1,6 +1,7 @@
 // Consistency of the network a task file describes: every name used is
 // defined, and the segmentation can reach every state it may be asked for.
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <map>
 
@@ -52,6 +53,7 @@ class NetworkCheck {
     }
     check_circle_fit();
     check_tilt_pivot();
+    check_tilt_search();
   }
 
  private:
@@ -201,16 +203,33 @@ class NetworkCheck {
     }
   }
 
+  // The search runs the whole pipeline once per cell (~0.3 s each at 50 Hz):
+  // a grid beyond kMaxTiltSearchSide cells across is a mistyped step, and
+  // would run for hours.
+  static constexpr int kMaxTiltSearchSide = 21;
+
+  void check_tilt_search() {
+    const RefinementSettings& r = config_.estimation.refinement;
+    if (!(r.tilt_search_deg > 0.0)) return;
+    const std::string at = "estimation.refinement.tilt_search_deg";
+    if (!r.environment_tilt && !r.grasp_tilt)
+      problems_.error(line(at), at,
+                      "searches a start for the tilts the refinement estimates, and none is: "
+                      "set environment_tilt or grasp_tilt: true");
+    const double step = std::min(r.tilt_search_step_deg, r.tilt_search_deg);
+    const int side = 2 * static_cast<int>(std::floor(r.tilt_search_deg / step + 1e-9)) + 1;
+    if (side > kMaxTiltSearchSide)
+      problems_.error(line(at), at,
+                      "the search grid would be " + std::to_string(side) + " x " +
+                          std::to_string(side) + " cells, one pipeline run each (at most " +
+                          std::to_string(kMaxTiltSearchSide) +
+                          " across): raise tilt_search_step_deg or lower tilt_search_deg");
+  }
+
   void check_tilt_pivot() {
     const RefinementSettings& r = config_.estimation.refinement;
     if (config_.lines.count("parameters") != 0 && !usable("parameters")) return;
     const std::string path = "estimation.refinement.tilt_pivot";
-    if (r.tilt_search_deg > 0.0 && !r.environment_tilt && !r.grasp_tilt) {
-      const std::string at = "estimation.refinement.tilt_search_deg";
-      problems_.error(line(at), at,
-                      "searches a start for the tilts the refinement estimates, and none is: "
-                      "set environment_tilt or grasp_tilt: true");
-    }
     if (r.environment_tilt && r.tilt_pivot.empty()) {
       const std::string at = "estimation.refinement.environment_tilt";
       problems_.error(line(at), at,

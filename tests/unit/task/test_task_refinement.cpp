@@ -186,6 +186,19 @@ TEST(TaskRefinement, ATiltSearchNeedsTheEnvironmentTilt) {
                  "refinement estimates, and none is: set environment_tilt or grasp_tilt: true");
 }
 
+TEST(TaskRefinement, ATiltSearchGridOfHoursIsRefused) {
+  // +-10 deg at 0.5: 41 x 41 pipeline runs.
+  std::string text = replaced(example_text(), kEnvironmentTilt, "    environment_tilt: true");
+  text = replaced(text, kSearch, "    tilt_search_deg: 10");
+  text = replaced(text, kSearchStep, "    tilt_search_step_deg: 0.5");
+  const auto f = parse_failure(text);
+  EXPECT_PROBLEM(f, line_with(text, "tilt_search_deg: 10"),
+                 "estimation.refinement.tilt_search_deg: the search grid would be 41 x 41 cells");
+  // +-10 at 1: 21 across, the most allowed.
+  text = replaced(text, "    tilt_search_step_deg: 0.5", "    tilt_search_step_deg: 1");
+  EXPECT_TRUE(tilt_search_options(parse_task_config(text, "x.yaml")));
+}
+
 TEST(TaskRefinement, TheTiltSearchReachesItsOptionsInRadians) {
   std::string text = replaced(example_text(), kEnvironmentTilt, "    environment_tilt: true");
   EXPECT_FALSE(tilt_search_options(parse_task_config(text, "x.yaml")));  // 0: no search
