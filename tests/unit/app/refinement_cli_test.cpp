@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "build_budget.hpp"
 #include "contactid/io/pose_io.hpp"
 
 namespace {
@@ -306,6 +307,9 @@ TEST(RefinementCli, ExactDataWithoutANoiseBlockSkipsTheRefinement) {
 TEST(RefinementCli, TheTiltSearchIsInResultJsonAndTheSummary) {
   // A hole tilted by 1.5 deg, which the rigid pipeline does not segment; a
   // small grid (+-2 deg at 1 deg, halved twice: 41 cells) finds it.
+  if (contactid::test::kSanitizedBuild)
+    GTEST_SKIP() << "41 pipeline runs, 8 minutes under the sanitizers; TiltSearch.* has the "
+                    "search there";
   const std::string log = tmp("tilted.csv"), truth_file = tmp("truth.json");
   const CliRun sim = run(CONTACTID_SIMULATE_EXE,
                          "--insertions 3 --position-noise 5e-5 --orientation-noise-deg 0.05 "

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "build_budget.hpp"
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/segment/agreement.hpp"
 #include "refine_support.hpp"
@@ -117,9 +118,13 @@ TEST(TiltSearch, UntiltingAboutAnotherPivotOnlyTranslates) {
   }
 }
 
+// Each cell is a whole pipeline run, some 35 times slower under the
+// sanitizers (build_budget.hpp): there this test searches a 3 x 3 grid for a
+// tilt on it, which goes through every part of the search (cells, pivot,
+// polish) in a few minutes; the release pass holds the bars.
 TEST(TiltSearch, FindsAHoleTiltOfTwoDegreesAndTheRefinementRecoversEverything) {
   // 1.8 and -1.1 deg: off the coarse 1 deg grid and off its halvings.
-  const sim::SimResult s = tilted_hole(1.8, -1.1, 5);
+  const sim::SimResult s = tilted_hole(for_this_build(1.8, 1.0), for_this_build(-1.1, 0.0), 5);
   const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
   const TaskConfig task = tilt_task();
   const SegmentationSetup setup = setup_for(task);
@@ -128,9 +133,11 @@ TEST(TiltSearch, FindsAHoleTiltOfTwoDegreesAndTheRefinementRecoversEverything) {
   EXPECT_FALSE(rigid_pipeline_copes(setup, poses, options, s))
       << "the rigid pipeline copes with a 2 deg tilt: the search is moot";
 
-  const TiltSearchResult search = search_tilt(setup, poses, options, grid(2.0, 1.0));
+  TiltSearchOptions g = for_this_build(grid(2.0, 1.0), grid(1.0, 1.0));
+  g.halvings = for_this_build(2, 0);
+  const TiltSearchResult search = search_tilt(setup, poses, options, g);
   ASSERT_TRUE(search.found) << search.note;
-  EXPECT_EQ(search.cells.size(), 25u + 8u + 8u);
+  EXPECT_EQ(search.cells.size(), for_this_build(25u + 8u + 8u, 9u));
   EXPECT_GE(contact_agreement(search, s), 0.97);
   // Within the last step (0.25 deg) of the truth (after the polish these
   // are refined angles, closer still).
@@ -149,7 +156,9 @@ TEST(TiltSearch, FindsAHoleTiltOfTwoDegreesAndTheRefinementRecoversEverything) {
 
 TEST(TiltSearch, FindsAGraspTiltOfTwoDegreesAndTheRefinementRecoversEverything) {
   // 2 deg of grasp tilt: the rigid first pass of c23 goes wrong, and there
-  // is no circle; the grasp's grid gives one.
+  // is no circle; the grasp's grid gives one. The same code as the hole's
+  // but for the angles' index: not repeated under the sanitizers.
+  if (kSanitizedBuild) GTEST_SKIP() << "41 pipeline runs; the hole's search covers the code";
   const sim::SimResult s = tilted(1.7, -1.2, 0.0, 0.0, 9);
   const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
   const TaskConfig task = tilt_task(false, true);
@@ -211,6 +220,7 @@ TEST(TiltSearch, AStartInTiltedAxesStaysThereWhenTheTiltIsDropped) {
 TEST(TiltSearch, AGridThatMissesTheTiltSaysSo) {
   // 3 deg of tilt, a grid of +-0.5 deg: no cell's rigid model fits, at the
   // step (9 cells) nor at half of it (16 more).
+  if (kSanitizedBuild) GTEST_SKIP() << "25 pipeline runs; the hole's search covers the code";
   const sim::SimResult s = tilted_hole(3.0, 0.0, 7);
   const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
   const TaskConfig task = tilt_task();
