@@ -184,6 +184,9 @@ po::options_description describe(SimConfig& c, DegreeOptions& d, Cli& cli) {
       "spin-deg-per-s", option_with_default(&d.spin, c.spin_rate / kDeg),
       "spin about the peg axis during c2 and c23")("spin-in-c1", po::bool_switch(&c.spin_in_c1),
                                                    "spin during c1 too")(
+      "exact-rim-tangency", po::bool_switch(&c.exact_rim_tangency),
+      "in c2 the peg's side is tangent to the rim (the contact generator turns with the heading); "
+      "default: the underside generator, the paper's model")(
       "c1-duration", option_with_default(&c.c1_duration, c.c1_duration), "c1 duration")(
       "c2-duration", option_with_default(&c.c2_duration, c.c2_duration), "c2 duration")(
       "c23-duration", option_with_default(&c.c23_duration, c.c23_duration), "c23 duration")(

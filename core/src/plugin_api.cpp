@@ -10,4 +10,9 @@ MotionConstraint::~MotionConstraint() = default;
 void ContactModel::derive(std::span<const double>, std::span<const double>, std::span<double>,
                           std::span<double>) const {}
 
+bool ContactModel::exact_residual(const PoseView&, std::span<const double>,
+                                  std::span<double>) const {
+  return false;
+}
+
 }  // namespace contactid

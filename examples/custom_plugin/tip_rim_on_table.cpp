@@ -45,7 +45,10 @@ class TipRimOnTable final : public ContactModel {
                                     2,
                                     nullptr,  // no derived quantities
                                     0,
-                                    nullptr};  // no environment points to collect
+                                    nullptr,  // no environment points to collect
+                                    nullptr,  // no exact condition (ContactModel::exact_residual)
+                                    0,
+                                    0};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

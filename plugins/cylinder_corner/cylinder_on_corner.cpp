@@ -33,7 +33,10 @@ class CylinderOnCorner final : public ContactModel {
                                     3,
                                     kDerived,
                                     1,
-                                    nullptr};
+                                    nullptr,
+                                    nullptr,
+                                    0,
+                                    0};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

@@ -28,7 +28,10 @@ class CylinderOnEdge final : public ContactModel {
                                     2,
                                     nullptr,
                                     0,
-                                    nullptr};
+                                    nullptr,
+                                    nullptr,
+                                    0,
+                                    0};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

@@ -20,7 +20,10 @@ class SlideAlongEdge final : public MotionConstraint {
         0,
         nullptr,
         0,
-        nullptr};
+        nullptr,
+        nullptr,
+        0,
+        0};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

@@ -33,9 +33,19 @@ class RuleConstraint final : public MotionConstraint {
 };
 
 constexpr PluginDescriptor motion_descriptor(const char* name, const char* description) {
-  return PluginDescriptor{
-      name,   PluginKind::motion_constraint, description, nullptr, 0, nullptr, 0, nullptr, 0,
-      nullptr};
+  return PluginDescriptor{name,
+                          PluginKind::motion_constraint,
+                          description,
+                          nullptr,
+                          0,
+                          nullptr,
+                          0,
+                          nullptr,
+                          0,
+                          nullptr,
+                          nullptr,
+                          0,
+                          0};
 }
 
 }  // namespace contactid::motion

@@ -3,6 +3,7 @@
 //   q_m = (u, v, 0),  q_w = (x, y, h);  peg_radius = hypot(u, v).
 // One row per sample: a31 u + a32 v + a33 L + a34 = h. Only the third row of
 // R enters, so u and v are separable only if the peg rocks about two axes.
+#include "exact_conditions.hpp"
 #include "peg_geometry.hpp"
 
 namespace contactid::peg {
@@ -14,6 +15,9 @@ const CoordinateInfo kCoordinates[] = {{"u", Side::object, CoordinateKind::tange
                                        {"x", Side::environment, CoordinateKind::tangential},
                                        {"y", Side::environment, CoordinateKind::tangential}};
 const char* const kDerived[] = {kPegRadius};
+
+// The exact condition holds whatever the motion (exact_conditions.hpp).
+const char* const kExactParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
 
 class C1Fixed final : public ContactModel {
  public:
@@ -27,10 +31,17 @@ class C1Fixed final : public ContactModel {
                                     4,
                                     kDerived,
                                     1,
-                                    nullptr};
+                                    nullptr,
+                                    kExactParameters,
+                                    3,
+                                    1};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }
+  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
+                      std::span<double> residuals) const override {
+    return c1_exact(pose, parameters, residuals);
+  }
 
   bool describe(const PoseView&, const ContactPointAffine& out) const override {
     sdk::AffineViews v(out, 2, 4);

@@ -2,6 +2,7 @@
 // surface z_w = h at its lowest point, which the pose determines:
 //   q_m = r (cos a, sin a, 0),  q_w = (x, y, h),  a = lowest rim direction.
 // With x, y free this is one row per sample: a34 = h + s r - a33 L.
+#include "exact_conditions.hpp"
 #include "peg_geometry.hpp"
 
 namespace contactid::peg {
@@ -10,6 +11,9 @@ namespace {
 const char* const kParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
 const CoordinateInfo kCoordinates[] = {{"x", Side::environment, CoordinateKind::tangential},
                                        {"y", Side::environment, CoordinateKind::tangential}};
+
+// The exact condition holds whatever the motion (exact_conditions.hpp).
+const char* const kExactParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
 
 class C1Tangent final : public ContactModel {
  public:
@@ -23,10 +27,17 @@ class C1Tangent final : public ContactModel {
                                     2,
                                     nullptr,
                                     0,
-                                    nullptr};
+                                    nullptr,
+                                    kExactParameters,
+                                    3,
+                                    1};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }
+  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
+                      std::span<double> residuals) const override {
+    return c1_exact(pose, parameters, residuals);
+  }
 
   bool describe(const PoseView& pose, const ContactPointAffine& out) const override {
     Eigen::Vector3d low;

@@ -2,6 +2,7 @@
 // line of the peg's side fixed in M (the paper's anticipated motion: sliding
 // across the rim without rotating about the axis):
 //   q_m = (u, v, 0) + w e_z,  q_w = (x, y, h);  peg_radius = hypot(u, v).
+#include "exact_conditions.hpp"
 #include "peg_geometry.hpp"
 
 namespace contactid::peg {
@@ -15,6 +16,10 @@ const CoordinateInfo kCoordinates[] = {{"u", Side::object, CoordinateKind::tange
                                        {"y", Side::environment, CoordinateKind::tangential}};
 const char* const kDerived[] = {kPegRadius};
 
+// The exact condition holds whatever the motion (exact_conditions.hpp).
+const char* const kExactParameters[] = {kPegRadius, kSurfaceHeight, kHoleCenterX, kHoleCenterY,
+                                        kHoleRadius};
+
 class C2Fixed final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
@@ -27,10 +32,17 @@ class C2Fixed final : public ContactModel {
                                     5,
                                     kDerived,
                                     1,
-                                    "rim"};
+                                    "rim",
+                                    kExactParameters,
+                                    5,
+                                    1};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }
+  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
+                      std::span<double> residuals) const override {
+    return c2_exact(pose, parameters, residuals);
+  }
 
   bool describe(const PoseView&, const ContactPointAffine& out) const override {
     sdk::AffineViews v(out, 1, 5);

@@ -3,6 +3,7 @@
 //   q_m = r (cos a, sin a, 0) + w e_z,  q_w = (x, y, h),  a = lowest direction.
 // w (along the peg axis) is free under "pivot_on_edge", which removes L: two
 // rows per sample in r, h and the rim point (x, y).
+#include "exact_conditions.hpp"
 #include "peg_geometry.hpp"
 
 namespace contactid::peg {
@@ -12,6 +13,10 @@ const char* const kParameters[] = {kPegRadius, kSurfaceHeight};
 const CoordinateInfo kCoordinates[] = {{"w", Side::object, CoordinateKind::axial},
                                        {"x", Side::environment, CoordinateKind::tangential},
                                        {"y", Side::environment, CoordinateKind::tangential}};
+
+// The exact condition holds whatever the motion (exact_conditions.hpp).
+const char* const kExactParameters[] = {kPegRadius, kSurfaceHeight, kHoleCenterX, kHoleCenterY,
+                                        kHoleRadius};
 
 class C2Tangent final : public ContactModel {
  public:
@@ -25,10 +30,17 @@ class C2Tangent final : public ContactModel {
                                     3,
                                     nullptr,
                                     0,
-                                    "rim"};
+                                    "rim",
+                                    kExactParameters,
+                                    5,
+                                    1};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }
+  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
+                      std::span<double> residuals) const override {
+    return c2_exact(pose, parameters, residuals);
+  }
 
   bool describe(const PoseView& pose, const ContactPointAffine& out) const override {
     Eigen::Vector3d low;

@@ -1,6 +1,7 @@
 // Contact 3, fixed-point form: a rim point (u, v, 0) fixed in M slides along a
 // vertical line (x, y, z) of the hole wall (the paper's anticipated motion):
 //   q_m = (u, v, 0),  q_w = (x, y, z);  peg_radius = hypot(u, v).
+#include "exact_conditions.hpp"
 #include "peg_geometry.hpp"
 
 namespace contactid::peg {
@@ -14,6 +15,10 @@ const CoordinateInfo kCoordinates[] = {{"u", Side::object, CoordinateKind::tange
                                        {"z", Side::environment, CoordinateKind::axial}};
 const char* const kDerived[] = {kPegRadius};
 
+// The exact condition holds whatever the motion (exact_conditions.hpp).
+const char* const kExactParameters[] = {kPegRadius, kPegLength, kHoleCenterX, kHoleCenterY,
+                                        kHoleRadius};
+
 class C3Fixed final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
@@ -26,10 +31,17 @@ class C3Fixed final : public ContactModel {
                                     5,
                                     kDerived,
                                     1,
-                                    "rim"};
+                                    "rim",
+                                    kExactParameters,
+                                    5,
+                                    1};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }
+  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
+                      std::span<double> residuals) const override {
+    return c3_exact(pose, parameters, residuals);
+  }
 
   bool describe(const PoseView&, const ContactPointAffine& out) const override {
     sdk::AffineViews v(out, 1, 5);

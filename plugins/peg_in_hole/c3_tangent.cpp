@@ -2,6 +2,7 @@
 // (leading) point touches the hole wall on a vertical line (x, y, z):
 //   q_m = r (cos a, sin a, 0),  (cos a, sin a) = +(a31, a32)/s,  q_w = (x, y, z).
 // z free under "slide_along_axis": two rows per sample in r, L, x, y.
+#include "exact_conditions.hpp"
 #include "peg_geometry.hpp"
 
 namespace contactid::peg {
@@ -11,6 +12,10 @@ const char* const kParameters[] = {kPegRadius, kPegLength};
 const CoordinateInfo kCoordinates[] = {{"x", Side::environment, CoordinateKind::tangential},
                                        {"y", Side::environment, CoordinateKind::tangential},
                                        {"z", Side::environment, CoordinateKind::axial}};
+
+// The exact condition holds whatever the motion (exact_conditions.hpp).
+const char* const kExactParameters[] = {kPegRadius, kPegLength, kHoleCenterX, kHoleCenterY,
+                                        kHoleRadius};
 
 class C3Tangent final : public ContactModel {
  public:
@@ -24,10 +29,17 @@ class C3Tangent final : public ContactModel {
                                     3,
                                     nullptr,
                                     0,
-                                    "rim"};
+                                    "rim",
+                                    kExactParameters,
+                                    5,
+                                    1};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }
+  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
+                      std::span<double> residuals) const override {
+    return c3_exact(pose, parameters, residuals);
+  }
 
   bool describe(const PoseView& pose, const ContactPointAffine& out) const override {
     Eigen::Vector3d low;

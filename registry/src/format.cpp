@@ -46,6 +46,10 @@ std::string format_plugin_list(const Registry& registry) {
         out << "      derived: " << comma_list(p.derived, [](const auto& s) { return s; }) << '\n';
       }
       if (!p.point_label.empty()) out << "      point label: " << p.point_label << '\n';
+      if (p.exact_residuals > 0)
+        out << "      exact condition: " << p.exact_residuals << " residual"
+            << (p.exact_residuals == 1 ? "" : "s") << " in "
+            << comma_list(p.exact_parameters, [](const auto& s) { return s; }) << '\n';
     }
   }
 

@@ -54,6 +54,20 @@ std::string check_coordinates(const PluginDescriptor& d) {
   return "";
 }
 
+std::string check_exact_condition(const PluginDescriptor& d) {
+  if (d.exact_residual_count == 0) {
+    if (d.exact_parameter_count != 0)
+      return "exact condition parameter count is " + std::to_string(d.exact_parameter_count) +
+             " but its residual count is 0";
+    return "";
+  }
+  if (d.exact_residual_count > kMaxExactResiduals)
+    return "exact condition residual count is " + std::to_string(d.exact_residual_count) +
+           " (at most " + std::to_string(kMaxExactResiduals) + ")";
+  if (d.kind != PluginKind::contact_model) return "a motion constraint with an exact condition";
+  return check_names("exact condition parameter", d.exact_parameters, d.exact_parameter_count);
+}
+
 // Check 5: everything the registry and the core will read later.
 std::string check_entry(const PluginEntry& entry) {
   if (entry.descriptor == nullptr) return "inconsistent entry: the descriptor is null";
@@ -82,7 +96,7 @@ std::string check_entry(const PluginEntry& entry) {
   }
   for (const std::string& problem :
        {check_names("parameter", d.parameters, d.parameter_count), check_coordinates(d),
-        check_names("derived quantity", d.derived, d.derived_count)}) {
+        check_names("derived quantity", d.derived, d.derived_count), check_exact_condition(d)}) {
     if (!problem.empty()) return named + problem;
   }
   return "";
@@ -90,8 +104,16 @@ std::string check_entry(const PluginEntry& entry) {
 
 PluginRecord make_record(const PluginEntry& entry, const fs::path& file) {
   const PluginDescriptor& d = *entry.descriptor;
-  PluginRecord r{d.name,   d.kind, d.description ? d.description : "", {},
-                 {},       {},     d.point_label ? d.point_label : "", file,
+  PluginRecord r{d.name,
+                 d.kind,
+                 d.description ? d.description : "",
+                 {},
+                 {},
+                 {},
+                 d.point_label ? d.point_label : "",
+                 {},
+                 0,
+                 file,
                  entry.abi};
   for (std::uint32_t i = 0; i < d.parameter_count; ++i) r.parameters.emplace_back(d.parameters[i]);
   for (std::uint32_t i = 0; i < d.coordinate_count; ++i) {
@@ -99,6 +121,11 @@ PluginRecord make_record(const PluginEntry& entry, const fs::path& file) {
     r.coordinates.push_back(CoordinateRecord{c.name, c.side, c.kind});
   }
   for (std::uint32_t i = 0; i < d.derived_count; ++i) r.derived.emplace_back(d.derived[i]);
+  if (d.exact_residual_count > 0) {
+    for (std::uint32_t i = 0; i < d.exact_parameter_count; ++i)
+      r.exact_parameters.emplace_back(d.exact_parameters[i]);
+    r.exact_residuals = d.exact_residual_count;
+  }
   return r;
 }
 

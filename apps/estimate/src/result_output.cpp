@@ -251,6 +251,7 @@ json refinement_json(const RefinementReport& report, const EstimationResult& two
   j["dof"] = json_number(r.dof);
   j["std_scale"] = json_number(r.std_scale);
   j["states"] = r.states;
+  j["exact_states"] = r.exact_states;
   j["notes"] = r.notes;
   json params = json::object();
   for (const auto& [name, p] : r.parameters) {
@@ -288,6 +289,11 @@ void print_refinement_summary(std::ostream& out, const RefinementReport& report,
                 r.samples, r.unknowns, r.iterations, r.converged ? "" : ", NOT converged",
                 r.dof > 0 ? r.chi2 / r.dof : 0.0, r.std_scale, r.condition_number);
   out << line;
+  if (!r.exact_states.empty()) {
+    out << "  by the contacts' exact conditions:";
+    for (const auto& s : r.exact_states) out << ' ' << s;
+    out << '\n';
+  }
   std::snprintf(line, sizeof line, "  %-16s %12s %10s %9s  %12s %10s %9s%s\n", "name", "two-pass",
                 "std", "std/CRLB", "refined", "std", "std/CRLB",
                 truth ? "        truth  error/std" : "");

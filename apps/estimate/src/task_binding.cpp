@@ -32,7 +32,7 @@ std::vector<StateModel> bind_task(const TaskConfig& task, const Registry& regist
       [&](const std::string& name) -> std::optional<PluginFacts> {
         const PluginRecord* r = registry.find(name);
         if (!r) return std::nullopt;
-        return PluginFacts{r->kind, r->parameters, r->derived};
+        return PluginFacts{r->kind, r->parameters, r->derived, r->exact_parameters};
       },
       known);
 

@@ -1,5 +1,6 @@
 // The three contact phases' poses. Each builds R from its angles and then solves
 // the phase's contact condition for p, so the condition holds to rounding.
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
@@ -12,10 +13,26 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// Pose with the underside generator through H2 at axial position w.
+// The peg's outward normal, in M, where its side touches the rim at H2
+// tangentially: normal to the peg's axis d and to the rim's tangent t at H2,
+// pointing out of the hole (the axis is on the hole's side of the rim).
+Eigen::Vector3d tangent_contact_normal(const SimConfig& c, const InsertionGeometry& ins,
+                                       const Eigen::Matrix3d& R) {
+  const Eigen::Vector3d centre(c.hole_center_x, c.hole_center_y, c.surface_height);
+  const Eigen::Vector3d radial = (ins.near_rim - centre) / c.hole_radius;
+  const Eigen::Vector3d t(-radial.y(), radial.x(), 0.0);
+  Eigen::Vector3d n = R.col(2).cross(t).normalized();
+  if (n.dot(radial) < 0) n = -n;
+  return R.transpose() * n;
+}
+
+// Pose with the contact generator through H2 at axial position w: the
+// underside one, or the tangent one (SimConfig::exact_rim_tangency).
 Pose on_near_rim(const SimConfig& c, const InsertionGeometry& ins, const Eigen::Matrix3d& R,
                  double w) {
-  const Eigen::Vector3d q_m = c.peg_radius * lowest_rim_direction(R) + w * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d normal =
+      c.exact_rim_tangency ? tangent_contact_normal(c, ins, R) : lowest_rim_direction(R);
+  const Eigen::Vector3d q_m = c.peg_radius * normal + w * Eigen::Vector3d::UnitZ();
   return Pose{R, tool_position(R, c.peg_length, q_m, ins.near_rim)};
 }
 

@@ -42,6 +42,7 @@ nlohmann::json config_to_json(const SimConfig& c) {
       {"retreat_tilt", c.retreat_tilt},
       {"spin_rate", c.spin_rate},
       {"spin_in_c1", c.spin_in_c1},
+      {"exact_rim_tangency", c.exact_rim_tangency},
       {"compliance", c.compliance},
       {"bounce_rate", c.bounce_rate},
       {"bounce_duration", c.bounce_duration},

@@ -64,7 +64,7 @@ namespace contactid {
 /// new inline helpers in plugin_sdk.hpp, nor for anything inside the core.
 /// There is no compatibility across versions: a bump means rebuilding every
 /// plugin.
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 /// Identifies the build a plugin was compiled against. Layout frozen forever.
 struct AbiTag {
@@ -142,7 +142,19 @@ struct PluginDescriptor {
   /// environment with this label (e.g. "rim"), which estimation passes collect
   /// (the circle fit through rim points).
   const char* point_label;
+  /// The contact's exact condition (ContactModel::exact_residual), when the
+  /// model has one: the global parameters it reads, by name and in the order
+  /// of its `parameters` argument (they may differ from `parameters` above:
+  /// an exact condition of a rim contact reads the hole circle itself), and
+  /// how many scalar conditions it gives per pose (1 to
+  /// kMaxExactResiduals). Null and 0 when the model has none.
+  const char* const* exact_parameters;
+  std::uint32_t exact_parameter_count;
+  std::uint32_t exact_residual_count;
 };
+
+/// The most residuals an exact condition may give per pose.
+inline constexpr std::uint32_t kMaxExactResiduals = 3;
 
 /// One tool pose. rotation is R row-major (a11 a12 a13 a21 ...), position p.
 /// Owned by the caller and valid only during the call it is passed to.
@@ -185,6 +197,20 @@ class ContactModel {
   /// are not window constants hold NaN. The default has no derived quantities.
   virtual void derive(std::span<const double> parameters, std::span<const double> coordinates,
                       std::span<double> values, std::span<double> jacobian) const;
+
+  /// The contact's exact condition at this pose (DESIGN.md section 5): the
+  /// incidence and tangency of the two surfaces with no per-window
+  /// constants and no anticipated motion, as residuals in metres that vanish
+  /// when the contact holds, e.g. for the hole rim on the peg's side
+  /// min over the rim of (distance to the peg's axis) - r. `parameters` are
+  /// the values of descriptor().exact_parameters; `residuals` has
+  /// exact_residual_count entries. The refinement differentiates it
+  /// numerically (central differences, in the parameters and in the pose), so
+  /// it must be smooth near the contact and accurate to rounding: solve any
+  /// inner extremum to convergence, not to a tolerance. Returns false where
+  /// it is undefined at this pose. The default has no exact condition.
+  virtual bool exact_residual(const PoseView& pose, std::span<const double> parameters,
+                              std::span<double> residuals) const;
 };
 
 /// A motion constraint (an anticipated motion, paper section 3.1): which

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "contactid/segment/state_rows.hpp"
+#include "exact_sample.hpp"
 #include "neighbour_pose.hpp"
 #include "refine_problem.hpp"
 
@@ -112,6 +113,75 @@ bool add_tilt_columns(const StateModel& state, const PoseMatrix& pose, const Til
   return true;
 }
 
+// Why `state` cannot be refined by its exact conditions ("" when it can): a
+// contact without one, or a parameter one reads with no start.
+std::string exact_trouble(const StateModel& state, const EstimationResult& start,
+                          const RefinementOptions& options, bool circle) {
+  const std::array<std::string, 3> circle_names = {options.circle_center_x, options.circle_center_y,
+                                                   options.circle_radius};
+  for (const BoundContact& contact : state.contacts) {
+    const PluginDescriptor& d = contact.descriptor();
+    if (d.exact_residual_count == 0)
+      return "contact " + contact.name + " (" + d.name + ") has no exact condition";
+    for (std::uint32_t j = 0; j < d.exact_parameter_count; ++j) {
+      const std::string name = d.exact_parameters[j];
+      const bool from_circle =
+          circle && std::find(circle_names.begin(), circle_names.end(), name) != circle_names.end();
+      if (!from_circle && !start.parameters.count(name))
+        return "the exact condition of contact " + contact.name + " reads " + name +
+               ", which has no two-pass value";
+    }
+  }
+  return "";
+}
+
+// Every sample of the state's segments as an ExactSample, weighted at the
+// start's values; a sample where a condition is undefined nearby is left out.
+void add_exact_state(const StateModel& state, const StateEstimate& est,
+                     const std::vector<std::vector<PoseMatrix>>& poses,
+                     const EstimationResult& start, const PoseCovarianceAt& noise,
+                     const TiltModel& tilt, const std::array<std::size_t, kTiltAngles>& tilt_block,
+                     Builder& builder, Problem& problem) {
+  ExactSample model;
+  model.state = &state;
+  for (const BoundContact& contact : state.contacts) {
+    const PluginDescriptor& d = contact.descriptor();
+    std::vector<std::size_t> slots;
+    for (std::uint32_t j = 0; j < d.exact_parameter_count; ++j) {
+      const std::size_t block = builder.global(d.exact_parameters[j], 0.0);
+      auto at = std::find(model.blocks.begin(), model.blocks.end(), block);
+      if (at == model.blocks.end()) at = model.blocks.insert(model.blocks.end(), block);
+      slots.push_back(static_cast<std::size_t>(at - model.blocks.begin()));
+    }
+    model.slots.push_back(std::move(slots));
+    model.residuals += static_cast<Eigen::Index>(d.exact_residual_count);
+  }
+  if (model.residuals > kMaxSampleRows)
+    throw std::invalid_argument("refine: state " + state.name + " gives " +
+                                std::to_string(model.residuals) +
+                                " exact residuals per sample; at most " +
+                                std::to_string(kMaxSampleRows) + " are supported");
+  for (std::size_t k = 0; k < kTiltAngles; ++k)
+    if (tilt.free[k]) {
+      model.tilt_slot[k] = static_cast<int>(model.blocks.size());
+      model.blocks.push_back(tilt_block[k]);
+    }
+  std::vector<double> values;
+  for (std::size_t b : model.blocks) values.push_back(problem.blocks[b].value);
+  for (const std::size_t index : est.segments) {
+    const Segment& seg = start.segments[index];
+    const auto& input = poses.at(seg.input);
+    for (std::size_t i = seg.first; i <= seg.last && i < input.size(); ++i) {
+      ExactSample sample = model;
+      sample.pose = input[i];
+      sample.weight_pose = neighbour_pose(input, i);
+      sample.factor = covariance_factor(noise(seg.input, i), seg.input, i);
+      if (refresh_exact_weights(sample, tilt, values.data()))
+        problem.exact.push_back(std::move(sample));
+    }
+  }
+}
+
 }  // namespace
 
 Problem build_problem(const std::vector<StateModel>& states,
@@ -119,6 +189,7 @@ Problem build_problem(const std::vector<StateModel>& states,
                       const EstimationResult& start, const PoseCovarianceAt& noise,
                       const RefinementOptions& options, const TiltModel& tilt) {
   Problem problem;
+  problem.tilt = tilt;
   Builder builder(start, problem);
   std::array<std::size_t, kTiltAngles> tilt_block{};
   for (std::size_t k = 0; k < kTiltAngles; ++k)
@@ -139,6 +210,19 @@ Problem build_problem(const std::vector<StateModel>& states,
   for (const StateModel& state : states) {
     const StateEstimate* est = estimate_of(start, state.name);
     if (!est || est->segments.empty()) continue;
+    // Its exact conditions read only the globals, not the state's own
+    // two-pass solution, so they take part whatever that says: the rows may
+    // be the wrong model (c2 under heading changes collapses to r ~ 0).
+    if (options.exact_conditions) {
+      const std::string why = exact_trouble(state, start, options, problem.circle);
+      if (why.empty()) {
+        add_exact_state(state, *est, poses, start, noise, tilt, tilt_block, builder, problem);
+        problem.states.push_back(state.name);
+        problem.exact_states.push_back(state.name);
+        continue;
+      }
+      problem.notes.push_back("state " + state.name + " refined by its rows: " + why);
+    }
     const Solution& sol = est->solution;
     if (!sol.identifiable) {
       problem.notes.push_back("state " + state.name +
@@ -230,7 +314,8 @@ Problem build_problem(const std::vector<StateModel>& states,
       }
     }
   }
-  if (!problem.samples.empty() && !any_noise)
+  for (const ExactSample& e : problem.exact) any_noise = any_noise || !e.factor.isZero(0.0);
+  if ((!problem.samples.empty() || !problem.exact.empty()) && !any_noise)
     throw std::invalid_argument(
         "refine: the pose noise covariance is zero at every sample; the residuals cannot be "
         "weighted");

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "exact_sample.hpp"
 #include "whitened_residual.hpp"
 
 namespace contactid::refinement {
@@ -53,6 +54,19 @@ Information fisher_information(const Problem& problem, const std::vector<double>
     for (std::size_t a = 0; a < touched.size(); ++a)
       for (std::size_t b = 0; b < touched.size(); ++b)
         info.fisher(static_cast<Eigen::Index>(touched[a]), static_cast<Eigen::Index>(touched[b])) +=
+            JtJ(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+  }
+  for (const ExactSample& e : problem.exact) {
+    Eigen::VectorXd r(e.residuals);
+    Eigen::MatrixXd J;
+    if (!whitened_exact_jacobian(e, problem.tilt, exact_block_values(e, values).data(), r.data(),
+                                 J))
+      continue;
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    for (std::size_t a = 0; a < e.blocks.size(); ++a)
+      for (std::size_t b = 0; b < e.blocks.size(); ++b)
+        info.fisher(static_cast<Eigen::Index>(e.blocks[a]),
+                    static_cast<Eigen::Index>(e.blocks[b])) +=
             JtJ(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
   }
   // Column scaling makes the condition number independent of units (an angle

@@ -50,6 +50,26 @@ struct SampleRows {
   std::vector<TiltColumn> tilts;  ///< the free tilt angles (none for the rigid model)
 };
 
+/// One sample's exact conditions (ContactModel::exact_residual) over every
+/// contact of its state: nonlinear in the global blocks they read, with no
+/// per-segment constants. The residuals' covariance and mean under the pose
+/// noise are held between solves (refresh_exact_weights, exact_sample.hpp).
+struct ExactSample {
+  const StateModel* state = nullptr;
+  PoseMatrix pose;         ///< as measured, in W (the tilt is applied when evaluating)
+  PoseMatrix weight_pose;  ///< predicted from the neighbours alone, for the weights
+  Eigen::Matrix<double, 6, 6> factor =
+      Eigen::Matrix<double, 6, 6>::Zero();  ///< F with F F^T the pose noise covariance (W)
+  std::vector<std::size_t> blocks;          ///< the global blocks read, each once
+  /// Per contact: the positions in `blocks` of its exact parameters, in its order.
+  std::vector<std::vector<std::size_t>> slots;
+  /// Position in `blocks` of each free tilt angle; -1 where the angle is held.
+  std::array<int, kTiltAngles> tilt_slot{-1, -1, -1, -1};
+  Eigen::Index residuals = 0;
+  Eigen::MatrixXd whitening;  ///< L^-1, with L L^T the residuals' covariance
+  Eigen::VectorXd shift;      ///< the residuals' mean under the noise (second order)
+};
+
 struct Block {
   std::string name;  ///< a global's name, or "<state>[<segment>].<local>", or "...angle"
   double value = 0.0;
@@ -66,14 +86,17 @@ struct SegmentMap {
 struct Problem {
   std::vector<Block> blocks;
   std::vector<SampleRows> samples;
+  std::vector<ExactSample> exact;  ///< the samples of the states refined by their exact conditions
+  TiltModel tilt;                  ///< the held angles and pivot the exact samples are turned by
   std::vector<SegmentMap> segments;
   std::vector<std::string> states;
+  std::vector<std::string> exact_states;  ///< those of `states` with ExactSamples
   std::vector<std::string> notes;
   bool circle = false;  ///< the labelled points lie on the circle
 };
 
-/// Builds the problem; an empty `samples` means nothing to refine (notes say
-/// why). The rows are those of the poses turned by `tilt` (tilt_model.hpp);
+/// Builds the problem; empty `samples` and `exact` mean nothing to refine
+/// (notes say why). The rows are those of the poses turned by `tilt` (tilt_model.hpp);
 /// each free angle is a global block starting at its `angles` value.
 Problem build_problem(const std::vector<StateModel>& states,
                       const std::vector<std::vector<PoseMatrix>>& poses,

@@ -12,6 +12,7 @@
 
 #include "../estimate/derived_rows.hpp"
 #include "crlb.hpp"
+#include "exact_cost.hpp"
 #include "refine_problem.hpp"
 #include "whitened_residual.hpp"
 
@@ -91,7 +92,30 @@ double chi_square(const Problem& problem, const std::vector<double>& values) {
     refinement::whitened_residual(s, y.data(), tilt, r.data());
     sum += r.squaredNorm();
   }
+  for (const refinement::ExactSample& e : problem.exact) {
+    Eigen::VectorXd r(e.residuals);
+    if (refinement::whitened_exact(e, problem.tilt,
+                                   refinement::exact_block_values(e, values).data(), r.data()))
+      sum += r.squaredNorm();
+  }
   return sum;
+}
+
+// Rounds of solving with the exact samples' weights refreshed at the last
+// solution: their covariance moves with the estimate (orientation noise),
+// held during a solve so that the Jacobian is of the residuals alone.
+constexpr int kMaxWeightRounds = 4;
+
+// Below this largest change of a global between rounds, relative to
+// (1 + |value|), the weights have settled (~1e-4 of a CRLB std here).
+constexpr double kWeightsSettled = 1e-11;
+
+// Refreshes every exact sample's weights at `values` (a sample whose
+// refresh fails keeps its last ones).
+void refresh_weights(Problem& problem, const std::vector<double>& values) {
+  for (refinement::ExactSample& e : problem.exact)
+    refinement::refresh_exact_weights(e, problem.tilt,
+                                      refinement::exact_block_values(e, values).data());
 }
 
 // ceres::Covariance of the global blocks; empty when it cannot be computed.
@@ -236,7 +260,8 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
   Problem problem = refinement::build_problem(states, poses, start, noise, options, tilt);
   result.notes = problem.notes;
   result.states = problem.states;
-  if (problem.samples.empty()) {
+  result.exact_states = problem.exact_states;
+  if (problem.samples.empty() && problem.exact.empty()) {
     result.reason = "nothing to refine";
     return result;
   }
@@ -263,7 +288,18 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
     cp.AddResidualBlock(cost, loss, pointers);
     result.residuals += static_cast<std::size_t>(s.A.rows());
   }
-  result.samples = problem.samples.size();
+  for (const refinement::ExactSample& e : problem.exact) {
+    std::vector<double*> pointers;
+    for (std::size_t b : e.blocks) pointers.push_back(&values[b]);
+    ceres::LossFunction* loss =
+        options.huber_scale > 0.0
+            ? new ceres::HuberLoss(options.huber_scale *
+                                   std::sqrt(static_cast<double>(e.residuals)))
+            : nullptr;
+    cp.AddResidualBlock(new refinement::ExactCost(e, problem.tilt), loss, pointers);
+    result.residuals += static_cast<std::size_t>(e.residuals);
+  }
+  result.samples = problem.samples.size() + problem.exact.size();
   result.unknowns = problem.blocks.size();
 
   // A direction the data does not excite would let the solver wander along
@@ -290,12 +326,26 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
   solver.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &cp, &summary);
+  int iterations = static_cast<int>(summary.iterations.size()) - 1;
+  for (int round = 1; round < kMaxWeightRounds && !problem.exact.empty() &&
+                      summary.termination_type == ceres::CONVERGENCE;
+       ++round) {
+    const std::vector<double> before = values;
+    refresh_weights(problem, values);
+    ceres::Solve(solver, &cp, &summary);
+    iterations += static_cast<int>(summary.iterations.size()) - 1;
+    double moved = 0.0;
+    for (std::size_t b = 0; b < values.size(); ++b)
+      if (problem.blocks[b].global)
+        moved = std::max(moved, std::abs(values[b] - before[b]) / (1.0 + std::abs(before[b])));
+    if (moved < kWeightsSettled) break;
+  }
   // Where the solver stopped, converged or not: the next linearisation point
   // of the tilt rounds.
   if (solved)
     for (std::size_t b = 0; b < problem.blocks.size(); ++b)
       if (problem.blocks[b].global) (*solved)[problem.blocks[b].name] = values[b];
-  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result.iterations = iterations;
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   if (!result.converged) {
     result.reason = "the refinement did not converge: " + summary.message;

@@ -26,20 +26,6 @@ PoseMatrix perturbed(const PoseMatrix& pose, int axis, bool rotate, double step)
   return out;
 }
 
-// The pose moved by delta: position + delta[0..2], rotation exp(delta[3..5]) R
-// (world frame), the parametrisation of pose_sensitive_rows.
-PoseMatrix moved_along(const PoseMatrix& pose, const Eigen::Matrix<double, 6, 1>& delta) {
-  PoseMatrix out = pose;
-  for (std::size_t a = 0; a < 3; ++a) out.position[a] += delta(static_cast<Eigen::Index>(a));
-  const Eigen::Vector3d w = delta.tail<3>();
-  const double angle = w.norm();
-  if (angle > 0.0) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * pose.R();
-    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.rotation.data()) = R;
-  }
-  return out;
-}
-
 // The state's rows at one pose from its contacts' rows there (rows_of(c) for
 // the state's contacts[c]), laid out as build_state_system lays out one
 // sample (contacts in order, each contact's rows in order, parameters added
@@ -202,6 +188,18 @@ void assemble_pose_sensitive_rows(const StateColumns& columns,
     db /= step;
   }
   out.valid = true;
+}
+
+PoseMatrix moved_along(const PoseMatrix& pose, const Eigen::Matrix<double, 6, 1>& delta) {
+  PoseMatrix out = pose;
+  for (std::size_t a = 0; a < 3; ++a) out.position[a] += delta(static_cast<Eigen::Index>(a));
+  const Eigen::Vector3d w = delta.tail<3>();
+  const double angle = w.norm();
+  if (angle > 0.0) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * pose.R();
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(out.rotation.data()) = R;
+  }
+  return out;
 }
 
 RowNoiseShift pose_noise_shift(const StateModel& state, const PoseMatrix& pose,

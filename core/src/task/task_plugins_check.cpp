@@ -55,6 +55,18 @@ void check_task_plugins(const TaskConfig& config,
         problems.error(line, path,
                        "missing parameters: " + task_detail::join_names(missing) + " (plugin '" +
                            *name + "' estimates them; declare them under parameters:)");
+      if (!config.estimation.refinement.exact_conditions) continue;
+      std::vector<std::string> unread;
+      for (const std::string& parameter : facts->exact_parameters)
+        if (!declared(config, parameter) &&
+            std::find(unread.begin(), unread.end(), parameter) == unread.end())
+          unread.push_back(parameter);
+      if (!unread.empty())
+        problems.error(line, path,
+                       "missing parameters: " + task_detail::join_names(unread) + " (the exact " +
+                           "condition of plugin '" + *name +
+                           "' reads them, and estimation.refinement.exact_conditions is on; " +
+                           "declare them under parameters:)");
     }
   }
 

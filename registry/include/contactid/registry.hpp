@@ -82,6 +82,9 @@ struct PluginRecord {
   std::vector<CoordinateRecord> coordinates;
   std::vector<std::string> derived;
   std::string point_label;  ///< empty when the descriptor's point_label is null
+  /// The exact condition's parameters and residual count (0: none).
+  std::vector<std::string> exact_parameters;
+  std::uint32_t exact_residuals = 0;
   std::filesystem::path path;
   AbiTag abi;
 };

@@ -360,3 +360,43 @@ TEST(RefinementCli, TheTiltSearchIsInResultJsonAndTheSummary) {
 }
 
 }  // namespace
+
+TEST(RefinementCli, ExactConditionsRefineOneInsertionWhoseRimContactIsTangent) {
+  // A real peg: in c2 its side stays tangent to the rim while the heading
+  // swings by +-5 deg and the contact slides 0.4 mm along the rim. The c2
+  // rows collapse to r ~ 0 there (the task's radius bound rejects them); the
+  // exact conditions refine every parameter, the hole included, from one
+  // insertion.
+  const std::string log = tmp("tangent.csv"), truth_file = tmp("truth.json");
+  const CliRun sim = run(CONTACTID_SIMULATE_EXE,
+                         "--insertions 1 --exact-rim-tangency --rim-slip 4e-4 --position-noise "
+                         "5e-5 --orientation-noise-deg 0.05 --seed 3 --output " +
+                             log + " --truth " + truth_file);
+  ASSERT_EQ(sim.code, 0) << sim.out;
+  std::string yaml = example_task_text();
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"exact_conditions: false", "exact_conditions: true"},
+        {"peg_radius:     {min: 0.0,", "peg_radius:     {min: 0.001,"}}) {
+    const auto at = yaml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    yaml.replace(at, from.size(), to);
+  }
+  const std::string task = tmp("task.yaml");
+  std::ofstream(task) << yaml;
+  const CliRun r = run_estimate("--task " + task + " --input " + log + " --output " +
+                                tmp("R.json") + " --truth " + truth_file);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json j = read_json(tmp("R.json"));
+  const json& ref = j["refinement"];
+  ASSERT_TRUE(ref["identifiable"].get<bool>()) << ref.dump(2);
+  EXPECT_EQ(ref["exact_states"], json::array({"c1", "c2", "c23"})) << ref.dump(2);
+  const json truth = read_json(truth_file)["parameters"];
+  for (const char* name : kParameters) {
+    const json& p = j["parameters"][name];
+    EXPECT_EQ(p["source"], "refinement") << name;
+    EXPECT_LT(std::abs(p["value"].get<double>() - truth[name].get<double>()),
+              3.0 * p["std"].get<double>())
+        << name;
+  }
+  EXPECT_NE(r.out.find("by the contacts' exact conditions: c1 c2 c23"), std::string::npos) << r.out;
+}

@@ -45,7 +45,10 @@ class FaultyC1 final : public ContactModel {
                                     2,
                                     nullptr,
                                     0,
-                                    nullptr};
+                                    nullptr,
+                                    nullptr,
+                                    0,
+                                    0};
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

@@ -117,9 +117,11 @@ TEST_P(FaultAtLoad, ATaskNeedingItStopsNamingThePlugin) {
 
 INSTANTIATE_TEST_SUITE_P(
     Faults, FaultAtLoad,
-    ::testing::Values(LoadFault{"missing_symbol",
-                                "undefined symbol: contactid_faulty_plugin_undefined_function"},
-                      LoadFault{"wrong_abi", "ABI mismatch: ABI version 2, this build expects 1"}),
+    ::testing::Values(
+        LoadFault{"missing_symbol", "undefined symbol: contactid_faulty_plugin_undefined_function"},
+        LoadFault{"wrong_abi", "ABI mismatch: ABI version " +
+                                   std::to_string(kPluginAbiVersion + 1) + ", this build expects " +
+                                   std::to_string(kPluginAbiVersion)}),
     [](const auto& info) { return info.param.fault; });
 
 }  // namespace

@@ -55,10 +55,10 @@ TEST_F(RegistryLoading, EveryBadFileIsRefusedOnceAndUnprefixedFilesAreIgnored) {
   for (const RefusedPlugin& r : registry_.refused()) refused.push_back(r.path.filename().string());
   std::sort(refused.begin(), refused.end());
   EXPECT_THAT(refused,
-              ElementsAre("contactid_plugin_bad_kind.so", "contactid_plugin_entry_throws.so",
-                          "contactid_plugin_garbage.so", "contactid_plugin_no_alias.so",
-                          "contactid_plugin_no_factory.so", "contactid_plugin_null_descriptor.so",
-                          "contactid_plugin_wrong_abi.so"));
+              ElementsAre("contactid_plugin_bad_exact.so", "contactid_plugin_bad_kind.so",
+                          "contactid_plugin_entry_throws.so", "contactid_plugin_garbage.so",
+                          "contactid_plugin_no_alias.so", "contactid_plugin_no_factory.so",
+                          "contactid_plugin_null_descriptor.so", "contactid_plugin_wrong_abi.so"));
 }
 
 TEST_F(RegistryLoading, NotALibraryKeepsTheLoaderMessage) {
@@ -87,6 +87,8 @@ TEST_F(RegistryLoading, InconsistentEntriesAreRefusedNamingTheProblem) {
               HasSubstr("'test_no_factory': a contact model without create_contact_model"));
   EXPECT_THAT(reason_for(registry_, "bad_kind"), HasSubstr("kind 7"));
   EXPECT_THAT(reason_for(registry_, "null_descriptor"), HasSubstr("descriptor is null"));
+  EXPECT_THAT(reason_for(registry_, "bad_exact"),
+              HasSubstr("'test_bad_exact': exact condition residual count is 7 (at most 3)"));
 }
 
 TEST_F(RegistryLoading, EntryThatThrowsIsRefusedWithItsMessage) {

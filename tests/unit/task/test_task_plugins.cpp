@@ -18,12 +18,16 @@ class FakeRegistry {
   FakeRegistry() {
     const auto contact = PluginKind::contact_model;
     const auto motion = PluginKind::motion_constraint;
-    facts_["c1_tangent"] = {contact, {"surface_height", "peg_radius", "peg_length"}, {}};
-    facts_["c2_tangent"] = {contact, {"peg_radius", "surface_height"}, {}};
-    facts_["c3_tangent"] = {contact, {"peg_radius", "peg_length"}, {"hole_radius"}};
-    facts_["fixed_in_object"] = {motion, {}, {}};
-    facts_["pivot_on_edge"] = {motion, {}, {}};
-    facts_["slide_along_axis"] = {motion, {}, {}};
+    facts_["c1_tangent"] = {
+        contact, {"surface_height", "peg_radius", "peg_length"}, {}, {"peg_radius", "peg_length"}};
+    facts_["c2_tangent"] = {contact,
+                            {"peg_radius", "surface_height"},
+                            {},
+                            {"peg_radius", "surface_height", "hole_center_x", "hole_centre_y"}};
+    facts_["c3_tangent"] = {contact, {"peg_radius", "peg_length"}, {"hole_radius"}, {}};
+    facts_["fixed_in_object"] = {motion, {}, {}, {}};
+    facts_["pivot_on_edge"] = {motion, {}, {}, {}};
+    facts_["slide_along_axis"] = {motion, {}, {}, {}};
   }
 
   void remove(const std::string& name) { facts_.erase(name); }
@@ -133,6 +137,22 @@ TEST(TaskPlugins, MissingParametersAndDerivedQuantities) {
                                 "contacts.c3.model: missing parameters: peg_length, hole_radius"))
       << what;
   EXPECT_EQ(test::problem_count(what), 2u) << what;
+}
+
+TEST(TaskPlugins, WithExactConditionsWhatTheyReadMustBeDeclared) {
+  // The fake c2's exact condition reads a misspelt "hole_centre_y".
+  const std::string off = example_text();
+  EXPECT_EQ(check_failure(parse_task_config(off, test::kSource), FakeRegistry()), "");
+  const std::string text =
+      replaced(off, "    exact_conditions: false ", "    exact_conditions: true ");
+  const std::string what = check_failure(parse_task_config(text, test::kSource), FakeRegistry());
+  EXPECT_TRUE(test::has_problem(
+      what, test::kSource, line_with(text, "  c2: {model"),
+      "contacts.c2.model: missing parameters: hole_centre_y (the exact condition of plugin "
+      "'c2_tangent' reads them, and estimation.refinement.exact_conditions is on; declare them "
+      "under parameters:)"))
+      << what;
+  EXPECT_EQ(test::problem_count(what), 1u) << what;
 }
 
 TEST(TaskPlugins, AllProblemsAtOnceInLineOrder) {

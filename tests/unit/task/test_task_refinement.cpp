@@ -23,6 +23,7 @@ constexpr const char* kHuber = "    huber_scale: 3.0";
 constexpr const char* kIterations = "    max_iterations: 100";
 constexpr const char* kMisfit = "    misfit_limit: 4.0";
 constexpr const char* kGraspTilt = "    grasp_tilt: false";
+constexpr const char* kExact = "    exact_conditions: false";
 constexpr const char* kEnvironmentTilt = "    environment_tilt: false";
 constexpr const char* kPivot = "    tilt_pivot: [hole_center_x, hole_center_y, surface_height]";
 constexpr const char* kSearch = "    tilt_search_deg: 0";
@@ -113,8 +114,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{kIterations, "    max_iteration: 100",
                  "estimation.refinement.max_iteration: unknown key 'max_iteration'; did you mean "
                  "'max_iterations'? (allowed: enabled, huber_scale, max_iterations, "
-                 "misfit_limit, grasp_tilt, environment_tilt, tilt_pivot, tilt_search_deg, "
-                 "tilt_search_step_deg)"},
+                 "misfit_limit, exact_conditions, grasp_tilt, environment_tilt, tilt_pivot, "
+                 "tilt_search_deg, tilt_search_step_deg)"},
         BadValue{kSearch, "    tilt_search_deg: 12",
                  "estimation.refinement.tilt_search_deg: must be from 0 (no search) to 10 "
                  "degrees (got 12)"},
@@ -132,6 +133,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "under parameters: peg_radius, peg_length, surface_height, hole_center_x, "
                  "hole_center_y, hole_radius"},
         BadValue{kGraspTilt, "    grasp_tilt: sometimes", "estimation.refinement.grasp_tilt"},
+        BadValue{kExact, "    exact_conditions: 1.5", "estimation.refinement.exact_conditions"},
         BadValue{kIterations, "    solver: dense",
                  "estimation.refinement.solver: unknown key 'solver'"}),
     [](const testing::TestParamInfo<BadValue>& info) {
@@ -167,6 +169,15 @@ TEST(TaskRefinement, TheTiltsAreReadAndReachTheOptions) {
   // Off in the example.
   const RefinementOptions rigid = refinement_options(parse_task_config(example_text(), "x.yaml"));
   EXPECT_FALSE(rigid.grasp_tilt || rigid.environment_tilt);
+}
+
+TEST(TaskRefinement, ExactConditionsAreReadAndReachTheOptions) {
+  const TaskConfig on =
+      parse_task_config(replaced(example_text(), kExact, "    exact_conditions: true"), "x.yaml");
+  EXPECT_TRUE(refinement_options(on).exact_conditions);
+  EXPECT_FALSE(refinement_options(parse_task_config(example_text(), "x.yaml")).exact_conditions);
+  EXPECT_FALSE(parse_task_config(without_refinement_block(), "x.yaml")
+                   .estimation.refinement.exact_conditions);
 }
 
 TEST(TaskRefinement, AnEnvironmentTiltNeedsItsPivot) {

@@ -51,6 +51,12 @@ struct RefinementOptions {
   /// its values are not the run's answer. Up to it, a misfit beyond the
   /// noise model's 3-sigma range scales the stds instead.
   double misfit_limit = 4.0;
+  /// Refine the states whose contacts all have exact conditions
+  /// (ContactModel::exact_residual) by those instead of their rows: no
+  /// per-segment constants, no anticipated motion, the contact found where
+  /// the surfaces touch (for the peg, wherever on the rim), with the circle's
+  /// parameters read directly. Other states keep their rows, with a note.
+  bool exact_conditions = false;
   /// Plausibility bounds by name (as EstimationOptions::bounds): a state of
   /// the start outside them does not take part.
   std::map<std::string, std::pair<double, double>> bounds;
@@ -91,6 +97,8 @@ struct RefinementResult {
   double condition_number = 0.0;
   std::map<std::string, RefinedParameter> parameters;  ///< empty unless identifiable
   std::vector<std::string> states;                     ///< the states that took part
+  /// Those of `states` refined by their exact conditions (the others by rows).
+  std::vector<std::string> exact_states;
   std::size_t samples = 0, residuals = 0, unknowns = 0;
   int iterations = 0;
   /// Sum of squared whitened residuals at the solution (no loss) and its

@@ -85,6 +85,11 @@ void residual_covariance_of(const PoseSensitiveRows& sens, const Eigen::VectorXd
                             const PoseNoise& noise, Eigen::Index rows, Eigen::MatrixXd& J,
                             Eigen::MatrixXd& C);
 
+/// The pose moved by delta: position + delta[0..2], rotation exp(delta[3..5]) R
+/// (world frame), the parametrisation of pose_sensitive_rows and of the pose
+/// noise's covariance.
+PoseMatrix moved_along(const PoseMatrix& pose, const Eigen::Matrix<double, 6, 1>& delta);
+
 /// The expected shift of the rows under pose noise of covariance F F^T, to
 /// second order: E[b - A y] at a noisy pose = (b - A y) + (shift_b - shift_A y)
 /// with shift = 1/2 sum_j d^2(rows)/dt^2 along the pose direction F e_j

@@ -149,6 +149,9 @@ struct RefinementSettings {
   double huber_scale = 3.0;   ///< noise stds per sample, >= 0; 0: plain least squares
   int max_iterations = 100;   ///< Ceres iterations, >= 1
   double misfit_limit = 4.0;  ///< chi2/dof beyond which the models do not fit, > 1
+  /// Refine by the contacts' exact conditions where every contact of a
+  /// state has one (RefinementOptions::exact_conditions).
+  bool exact_conditions = false;
   /// Relaxed assumptions (RefinementOptions): the held object's axis and the
   /// environment's axes tilted by angles the refinement estimates.
   bool grasp_tilt = false;
@@ -219,6 +222,8 @@ struct PluginFacts {
   PluginKind kind;
   std::vector<std::string> parameters;  ///< the descriptor's parameter names
   std::vector<std::string> derived;     ///< the descriptor's derived quantity names
+  /// The parameters its exact condition reads (empty when it has none).
+  std::vector<std::string> exact_parameters;
 };
 
 /// Checks the config against the plugins, reporting every problem at once as
@@ -226,7 +231,8 @@ struct PluginFacts {
 /// that `lookup` does not know (nullopt; the message lists `known_names`), a
 /// model that is not a contact model or a motion that is not a motion
 /// constraint, and parameters or derived quantities of a contact's model that
-/// are not declared under `parameters:`.
+/// are not declared under `parameters:` (with estimation.refinement.
+/// exact_conditions, also those its exact condition reads).
 void check_task_plugins(const TaskConfig& config,
                         const std::function<std::optional<PluginFacts>(const std::string&)>& lookup,
                         const std::vector<std::string>& known_names);

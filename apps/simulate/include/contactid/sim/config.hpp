@@ -48,6 +48,15 @@ struct SimConfig {
   double c2_duration = 2.0;
   double c2_heading_amplitude = 5.0 * kDeg;  ///< B2 (limited, see effective_ below)
   int c2_heading_cycles = 1;                 ///< m2
+  /// Where the peg's side meets the rim contact in c2. false (the paper's
+  /// model, which the c2 rows assume): on the underside generator whatever
+  /// the heading, a fixed line of the peg. Under heading changes or rim slip
+  /// that is not a physical contact: the rim beside the contact cuts into the
+  /// peg (by ~0.2 mm at the default B2 of 5 deg, r 5 mm, R_h 5.5 mm). true: the
+  /// side is tangent to the rim at the contact, so the contact generator
+  /// turns with the heading (what a real peg does, and what the exact
+  /// conditions of ContactModel::exact_residual describe).
+  bool exact_rim_tangency = false;
 
   // c23: uprighting with the leading tip point on the far wall.
   double c23_duration = 3.0;

@@ -1,0 +1,136 @@
+#include "exact_sample.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "contactid/segment/state_rows.hpp"
+#include "whitened_residual.hpp"
+
+namespace contactid::refinement {
+namespace {
+
+// Steps along the pose noise's factor columns, in noise stds: small against
+// the scale on which the conditions bend, large enough that second
+// differences of values ~0.3 m keep rounding near 1e-14 m.
+constexpr double kNoiseStep = 0.1;
+
+// The pose the rigid conditions see: the sample's, turned by the angles,
+// the free ones from the blocks.
+PoseMatrix turned(const ExactSample& s, const TiltModel& tilt, const PoseMatrix& pose,
+                  const double* v) {
+  if (!tilt.any_free() && tilt.angles == std::array<double, kTiltAngles>{}) return pose;
+  std::array<double, kTiltAngles> angles = tilt.angles;
+  for (std::size_t k = 0; k < kTiltAngles; ++k)
+    if (s.tilt_slot[k] >= 0) angles[k] = v[s.tilt_slot[k]];
+  return tilted_pose(pose, angles, tilt.pivot);
+}
+
+// The raw residuals of every contact at `pose` (already turned).
+bool raw_residuals(const ExactSample& s, const PoseMatrix& pose, const double* v, double* out) {
+  const PoseView view = pose.view();
+  double parameters[32];
+  Eigen::Index at = 0;
+  for (std::size_t c = 0; c < s.state->contacts.size(); ++c) {
+    const BoundContact& contact = s.state->contacts[c];
+    const std::vector<std::size_t>& slots = s.slots[c];
+    for (std::size_t j = 0; j < slots.size(); ++j) parameters[j] = v[slots[j]];
+    const auto count = static_cast<std::size_t>(contact.descriptor().exact_residual_count);
+    if (!contact.model->exact_residual(view, std::span<const double>(parameters, slots.size()),
+                                       std::span<double>(out + at, count)))
+      return false;
+    for (std::size_t i = 0; i < count; ++i)
+      if (!std::isfinite(out[at + static_cast<Eigen::Index>(i)])) return false;
+    at += static_cast<Eigen::Index>(count);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool whitened_exact(const ExactSample& s, const TiltModel& tilt, const double* v, double* out) {
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSampleRows, 1> r(s.residuals);
+  if (!raw_residuals(s, turned(s, tilt, s.pose, v), v, r.data())) return false;
+  Eigen::Map<Eigen::VectorXd>(out, s.residuals) = s.whitening * (r - s.shift);
+  return true;
+}
+
+bool whitened_exact_jacobian(const ExactSample& s, const TiltModel& tilt, const double* v,
+                             double* out, Eigen::MatrixXd& jacobian) {
+  if (!whitened_exact(s, tilt, v, out)) return false;
+  const auto n = static_cast<Eigen::Index>(s.blocks.size());
+  jacobian.resize(s.residuals, n);
+  std::vector<double> moved(v, v + n);
+  Eigen::VectorXd plus(s.residuals), minus(s.residuals);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double h = 1e-7 * (1.0 + std::abs(v[j]));
+    moved[static_cast<std::size_t>(j)] = v[j] + h;
+    const bool up = whitened_exact(s, tilt, moved.data(), plus.data());
+    moved[static_cast<std::size_t>(j)] = v[j] - h;
+    const bool down = whitened_exact(s, tilt, moved.data(), minus.data());
+    moved[static_cast<std::size_t>(j)] = v[j];
+    if (!up || !down) return false;
+    jacobian.col(j) = (plus - minus) / (2.0 * h);
+  }
+  return true;
+}
+
+bool refresh_exact_weights(ExactSample& s, const TiltModel& tilt, const double* v) {
+  const Eigen::Index m = s.residuals;
+  using Residuals = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSampleRows, 1>;
+  // r at the weight pose moved by F u, u in noise stds.
+  const auto at = [&](const Eigen::Matrix<double, 6, 1>& u, Residuals& r) {
+    r.resize(m);
+    return raw_residuals(s, turned(s, tilt, moved_along(s.weight_pose, s.factor * u), v), v,
+                         r.data());
+  };
+  Residuals base;
+  if (!at(Eigen::Matrix<double, 6, 1>::Zero(), base)) return false;
+  std::array<Residuals, 6> plus, minus;
+  std::array<bool, 6> moves{};
+  for (int k = 0; k < 6; ++k) {
+    moves[k] = s.factor.col(k).norm() > 0.0;
+    if (!moves[k]) continue;
+    const Eigen::Matrix<double, 6, 1> u = kNoiseStep * Eigen::Matrix<double, 6, 1>::Unit(k);
+    if (!at(u, plus[k]) || !at(-u, minus[k])) return false;
+  }
+  // r(u) ~ r0 + G u + 1/2 u^T H u with u ~ N(0, I): mean r0 + 1/2 tr H,
+  // covariance G G^T + 1/2 sum_kl H_kl H_kl^T. The second-order part is not
+  // small beside the first where two contacts' residuals are nearly
+  // parallel (c23: the wedged peg's rim and wall contacts, correlation
+  // ~0.99), and where a contact point runs along a closely conforming rim.
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(m, m);
+  Eigen::VectorXd shift = Eigen::VectorXd::Zero(m);
+  std::array<Eigen::VectorXd, 6> diagonal;
+  for (int k = 0; k < 6; ++k) {
+    if (!moves[k]) continue;
+    const Eigen::VectorXd g = (plus[k] - minus[k]) / (2.0 * kNoiseStep);
+    diagonal[k] = (plus[k] - 2.0 * base + minus[k]) / (kNoiseStep * kNoiseStep);
+    C += g * g.transpose() + 0.5 * diagonal[k] * diagonal[k].transpose();
+    shift += 0.5 * diagonal[k];
+  }
+  Residuals pp, pm, mp, mm;
+  for (int k = 0; k < 6; ++k)
+    for (int l = k + 1; l < 6; ++l) {
+      if (!moves[k] || !moves[l]) continue;
+      const Eigen::Matrix<double, 6, 1> a = kNoiseStep * Eigen::Matrix<double, 6, 1>::Unit(k);
+      const Eigen::Matrix<double, 6, 1> b = kNoiseStep * Eigen::Matrix<double, 6, 1>::Unit(l);
+      if (!at(a + b, pp) || !at(a - b, pm) || !at(b - a, mp) || !at(-a - b, mm)) return false;
+      const Eigen::VectorXd h = (pp - pm - mp + mm) / (4.0 * kNoiseStep * kNoiseStep);
+      C += h * h.transpose();  // H_kl and H_lk
+    }
+  C.diagonal() *= 1.0 + kCovarianceFloor;
+  const Eigen::LLT<Eigen::MatrixXd> llt(C);
+  if (llt.info() != Eigen::Success) return false;
+  s.whitening = llt.matrixL().solve(Eigen::MatrixXd::Identity(m, m));
+  s.shift = shift;
+  return true;
+}
+
+std::vector<double> exact_block_values(const ExactSample& s, const std::vector<double>& values) {
+  std::vector<double> out;
+  out.reserve(s.blocks.size());
+  for (std::size_t b : s.blocks) out.push_back(values[b]);
+  return out;
+}
+
+}  // namespace contactid::refinement

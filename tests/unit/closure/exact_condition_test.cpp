@@ -1,0 +1,140 @@
+// The peg-in-hole plugins' exact conditions (ContactModel::exact_residual)
+// against the simulator, an independent construction of the contacts: they
+// vanish to rounding on its exact poses in every contact phase, and the inner
+// extremum they solve is the global one.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "exact_conditions.hpp"
+#include "peg_support.hpp"
+
+namespace contactid::test {
+namespace {
+
+// The oracle: a dense grid alone, exact to its resolution.
+double dense_minimum(const peg::Trig2& f) {
+  constexpr int kPoints = 200000;
+  double best = f.value(0.0);
+  for (int i = 1; i < kPoints; ++i) best = std::min(best, f.value(2.0 * M_PI * i / kPoints));
+  return best;
+}
+
+TEST(ExactCondition, TheRimExtremumIsTheGlobalOne) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    peg::Trig2 f{n(rng), n(rng), n(rng), n(rng), n(rng)};
+    if (trial % 3 == 0) f.c2 = f.s2 = 0.0;  // one local minimum only
+    if (trial % 3 == 1) f.c1 = f.s1 = 0.0;  // two minima of equal depth
+    double at = 0.0;
+    const double found = peg::trig2_minimum(f, &at);
+    const double grid = dense_minimum(f);
+    // Never above the grid's (a local minimum instead of the global one
+    // would be), and below it by no more than the grid's resolution.
+    EXPECT_LE(found, grid + 1e-14) << trial;
+    EXPECT_GE(found, grid - 1e-8) << trial;
+    EXPECT_NEAR(f.value(at), found, 1e-15) << trial;
+    EXPECT_NEAR(f.slope(at), 0.0, 1e-9) << trial;
+  }
+}
+
+struct Residuals {
+  double c1 = 0, c2 = 0, c3 = 0;
+};
+
+std::vector<double> truth_of(const sim::SimResult& sim, std::initializer_list<const char*> names) {
+  std::vector<double> out;
+  for (const char* name : names) out.push_back(truth(sim, name));
+  return out;
+}
+
+// The three conditions of the shipped plugins at every exact sample of the
+// phases labelled `label`; `worst` gets each one's largest |residual| and
+// `lowest` each one's most negative.
+void conditions_over(const sim::SimResult& sim, const std::string& label, Residuals& worst,
+                     Residuals& lowest) {
+  const auto c1 = plugins().create_contact_model("c1_tangent");
+  const auto c2 = plugins().create_contact_model("c2_tangent");
+  const auto c3 = plugins().create_contact_model("c3_tangent");
+  const std::vector<double> p1 = truth_of(sim, {"peg_radius", "peg_length", "surface_height"});
+  const std::vector<double> p2 = truth_of(
+      sim, {"peg_radius", "surface_height", "hole_center_x", "hole_center_y", "hole_radius"});
+  const std::vector<double> p3 =
+      truth_of(sim, {"peg_radius", "peg_length", "hole_center_x", "hole_center_y", "hole_radius"});
+  for (const auto& segment : phase_poses(sim.exact, sim, label))
+    for (const PoseMatrix& pose : segment) {
+      Residuals r;
+      ASSERT_TRUE(c1->exact_residual(pose.view(), p1, std::span<double>(&r.c1, 1)));
+      ASSERT_TRUE(c2->exact_residual(pose.view(), p2, std::span<double>(&r.c2, 1)));
+      ASSERT_TRUE(c3->exact_residual(pose.view(), p3, std::span<double>(&r.c3, 1)));
+      worst.c1 = std::max(worst.c1, std::abs(r.c1));
+      worst.c2 = std::max(worst.c2, std::abs(r.c2));
+      worst.c3 = std::max(worst.c3, std::abs(r.c3));
+      lowest.c1 = std::min(lowest.c1, r.c1);
+      lowest.c2 = std::min(lowest.c2, r.c2);
+      lowest.c3 = std::min(lowest.c3, r.c3);
+    }
+}
+
+sim::SimConfig tangent_config() {
+  sim::SimConfig c;
+  c.exact_rim_tangency = true;
+  c.spin_rate = 10.0 * sim::kDeg;  // the conditions do not care how the peg turns about its axis
+  c.rim_slip = 0.4e-3;
+  return c;
+}
+
+TEST(ExactCondition, EveryContactHoldsOnTheSimulatorsExactPoses) {
+  const sim::SimResult sim = sim::simulate(tangent_config());
+  Residuals worst, lowest;
+  conditions_over(sim, "c1", worst, lowest);
+  EXPECT_LT(worst.c1, 1e-12);
+  worst = lowest = {};
+  conditions_over(sim, "c2", worst, lowest);
+  EXPECT_LT(worst.c2, 1e-12);
+  EXPECT_LT(lowest.c1, -1e-3);  // the tip goes below the surface, into the hole
+  worst = lowest = {};
+  conditions_over(sim, "c23", worst, lowest);
+  EXPECT_LT(worst.c2, 1e-12);
+  EXPECT_LT(worst.c3, 1e-12);
+}
+
+TEST(ExactCondition, TheFixedAndTangentVariantsShareTheirCondition) {
+  const sim::SimResult sim = sim::simulate(tangent_config());
+  const PoseMatrix pose = phase_poses(sim.exact, sim, "c23").front().front();
+  const std::vector<double> p =
+      truth_of(sim, {"peg_radius", "peg_length", "hole_center_x", "hole_center_y", "hole_radius"});
+  double fixed = 1.0, tangent = 2.0;
+  ASSERT_TRUE(plugins()
+                  .create_contact_model("c3_fixed")
+                  ->exact_residual(pose.view(), p, std::span<double>(&fixed, 1)));
+  ASSERT_TRUE(plugins()
+                  .create_contact_model("c3_tangent")
+                  ->exact_residual(pose.view(), p, std::span<double>(&tangent, 1)));
+  EXPECT_EQ(fixed, tangent);
+  const auto& record = *plugins().find("c2_fixed");
+  EXPECT_EQ(record.exact_residuals, 1u);
+  EXPECT_EQ(record.exact_parameters,
+            (std::vector<std::string>{"peg_radius", "surface_height", "hole_center_x",
+                                      "hole_center_y", "hole_radius"}));
+}
+
+TEST(ExactCondition, TheUndersideModelCutsIntoTheRimUnderHeadingChanges) {
+  // The simulator's default c2 (the paper's model) keeps the contact on the
+  // underside generator while the heading swings by 5 deg: the rim beside the
+  // contact is then nearer the axis than r, which a physical peg cannot do.
+  sim::SimConfig c;
+  Residuals worst, lowest;
+  conditions_over(sim::simulate(c), "c2", worst, lowest);
+  EXPECT_LT(lowest.c2, -1e-4);
+  EXPECT_GT(lowest.c2, -3e-4);
+  // Without heading changes the underside generator is the tangent one.
+  c.c2_heading_amplitude = 0.0;
+  worst = lowest = {};
+  conditions_over(sim::simulate(c), "c2", worst, lowest);
+  EXPECT_LT(worst.c2, 1e-12);
+}
+
+}  // namespace
+}  // namespace contactid::test

@@ -1,0 +1,109 @@
+// The refinement by the contacts' exact conditions
+// (RefinementOptions::exact_conditions) on insertions whose rim contact is a
+// true tangency (the simulator's exact_rim_tangency): it recovers every
+// parameter, the hole included, from one insertion from one heading, where
+// the rows (a rim point per segment) cannot place the circle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "build_budget.hpp"
+#include "refine_support.hpp"
+
+namespace contactid::test {
+namespace {
+
+// One insertion from one heading whose c2 swings the heading by +-5 deg
+// (the default) and lets the rim contact slide 0.4 mm along the rim. Without
+// the slide the contact stays at one rim point, where the rim runs across
+// the approach: the centre's coordinate across it then enters the
+// conditions only at second order (its Cramér-Rao std is ~1e5 times the
+// others'), as DESIGN.md section 3 has for a fixed heading.
+sim::SimConfig one_heading(double position_noise, double orientation_noise) {
+  sim::SimConfig c;
+  c.exact_rim_tangency = true;
+  c.rim_slip = 0.4e-3;
+  c.insertions = 1;
+  c.position_noise = position_noise;
+  c.orientation_noise = orientation_noise;
+  return c;
+}
+
+RefinementOptions exact_options() {
+  RefinementOptions o = refinement_options();
+  o.exact_conditions = true;
+  return o;
+}
+
+PoseNoise small_noise() { return PoseNoise{1e-9, 1e-9 * 17.453292519943295, 0}; }
+
+TEST(RefineConditions, OnExactPosesOneHeadingRecoversEveryParameter) {
+  const sim::SimResult sim = sim::simulate(one_heading(0.0, 0.0));
+  EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());
+  ASSERT_TRUE(start.circle);
+  for (auto& [name, p] : start.parameters) p.value += 3e-4;
+  start.circle->center += Eigen::Vector2d(3e-4, -3e-4);
+  start.circle->radius += 3e-4;
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
+  const RefinementResult r = refine(tangent_states(), poses, start, small_noise(), exact_options());
+  ASSERT_TRUE(r.identifiable) << r.reason;
+  EXPECT_TRUE(r.converged);
+  for (const auto& name : peg_parameters()) {
+    ASSERT_TRUE(r.parameters.count(name)) << name;
+    EXPECT_NEAR(r.parameters.at(name).value, truth(sim, name), 1e-9) << name;
+  }
+  for (const auto& n : r.notes) ADD_FAILURE() << n;  // every state refined exactly, no fallback
+  EXPECT_LT(r.condition_number, 1e4);
+}
+
+// The two-pass start on these data: the c2 rows (the contact on the peg's
+// underside, at a rim point fixed over the segment) do not describe a side
+// that stays tangent while the heading swings, and collapse to r ~ 0 (the
+// axis pivoting on the rim point), which the two-pass would pick for r as
+// its best-conditioned state. A plausibility bound (the task's `parameters`
+// bounds) rejects that; the exact conditions still use the c2 samples.
+EstimationOptions two_pass_options() {
+  EstimationOptions o = labelled_options();
+  o.bounds["peg_radius"] = {1e-3, 0.1};
+  return o;
+}
+
+TEST(RefineConditions, NoisyOneHeadingPlacesTheHoleWithinItsStd) {
+  // Over 20 seeds (docs/accuracy.md): every |error| / std below 3, RMS of
+  // error / std 0.96-1.49 per parameter; the rows, on the same data, put r
+  // 6-8 std off. The limits below are guards a little above those figures.
+  const int seeds = for_this_build(20, 2);
+  std::map<std::string, double> sum_sq;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    sim::SimConfig c = one_heading(0.05e-3, 0.05 * sim::kDeg);
+    c.seed = static_cast<std::uint64_t>(seed);
+    const sim::SimResult sim = sim::simulate(c);
+    const EstimationResult start = estimate_labelled({sim.trajectory}, two_pass_options());
+    const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
+    const RefinementResult r =
+        refine(tangent_states(), poses, start, default_noise(), exact_options());
+    ASSERT_TRUE(r.identifiable) << "seed " << seed << ": " << r.reason;
+    EXPECT_TRUE(r.fits) << "seed " << seed;
+    EXPECT_NEAR(r.chi2 / r.dof, 1.0, 0.25) << "seed " << seed;
+    for (const auto& name : peg_parameters()) {
+      ASSERT_TRUE(r.parameters.count(name)) << name;
+      const RefinedParameter& p = r.parameters.at(name);
+      const double z = (p.value - truth(sim, name)) / p.std;
+      EXPECT_LT(std::abs(z), 3.5) << "seed " << seed << " " << name;
+      sum_sq[name] += z * z;
+    }
+    const RefinementResult rows =
+        refine(tangent_states(), poses, start, default_noise(), refinement_options());
+    ASSERT_TRUE(rows.parameters.count("peg_radius")) << rows.reason;
+    const RefinedParameter& rows_r = rows.parameters.at("peg_radius");
+    EXPECT_GT(std::abs(rows_r.value - truth(sim, "peg_radius")) / rows_r.std, 4.0)
+        << "seed " << seed << ": the rows are not biased on these data";
+    EXPECT_FALSE(rows.parameters.count("hole_center_y")) << "seed " << seed;
+  }
+  if (kSanitizedBuild) return;
+  for (const auto& [name, sq] : sum_sq) EXPECT_LT(std::sqrt(sq / seeds), 1.7) << name;
+}
+
+}  // namespace
+}  // namespace contactid::test
