@@ -56,11 +56,18 @@ Information fisher_information(const Problem& problem, const std::vector<double>
         info.fisher(static_cast<Eigen::Index>(touched[a]), static_cast<Eigen::Index>(touched[b])) +=
             JtJ(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
   }
+  // The exact conditions' information is taken at the pose the neighbours
+  // predict, free of the sample's own noise: at its noisy pose the contact
+  // point runs along a closely conforming rim with the noise (the peg's c2:
+  // R_h - r = 0.1 r), which looks like leverage on the circle but carries no
+  // information about it. Three insertions, seed 5: the centre's bound is
+  // 0.0037 mm at the noisy poses, 0.0048 at the true ones, 0.0045 here; one
+  // heading, across it: 0.0071, 0.37, 0.015, against an RMS error of 0.013.
   for (const ExactSample& e : problem.exact) {
     Eigen::VectorXd r(e.residuals);
     Eigen::MatrixXd J;
-    if (!whitened_exact_jacobian(e, problem.tilt, exact_block_values(e, values).data(), r.data(),
-                                 J))
+    if (!whitened_exact_jacobian(e, problem.tilt, exact_block_values(e, values).data(), r.data(), J,
+                                 true))
       continue;
     const Eigen::MatrixXd JtJ = J.transpose() * J;
     for (std::size_t a = 0; a < e.blocks.size(); ++a)

@@ -47,16 +47,18 @@ bool raw_residuals(const ExactSample& s, const PoseMatrix& pose, const double* v
 
 }  // namespace
 
-bool whitened_exact(const ExactSample& s, const TiltModel& tilt, const double* v, double* out) {
+bool whitened_exact(const ExactSample& s, const TiltModel& tilt, const double* v, double* out,
+                    bool at_weight_pose) {
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSampleRows, 1> r(s.residuals);
-  if (!raw_residuals(s, turned(s, tilt, s.pose, v), v, r.data())) return false;
+  const PoseMatrix& pose = at_weight_pose ? s.weight_pose : s.pose;
+  if (!raw_residuals(s, turned(s, tilt, pose, v), v, r.data())) return false;
   Eigen::Map<Eigen::VectorXd>(out, s.residuals) = s.whitening * (r - s.shift);
   return true;
 }
 
 bool whitened_exact_jacobian(const ExactSample& s, const TiltModel& tilt, const double* v,
-                             double* out, Eigen::MatrixXd& jacobian) {
-  if (!whitened_exact(s, tilt, v, out)) return false;
+                             double* out, Eigen::MatrixXd& jacobian, bool at_weight_pose) {
+  if (!whitened_exact(s, tilt, v, out, at_weight_pose)) return false;
   const auto n = static_cast<Eigen::Index>(s.blocks.size());
   jacobian.resize(s.residuals, n);
   std::vector<double> moved(v, v + n);
@@ -64,9 +66,9 @@ bool whitened_exact_jacobian(const ExactSample& s, const TiltModel& tilt, const 
   for (Eigen::Index j = 0; j < n; ++j) {
     const double h = 1e-7 * (1.0 + std::abs(v[j]));
     moved[static_cast<std::size_t>(j)] = v[j] + h;
-    const bool up = whitened_exact(s, tilt, moved.data(), plus.data());
+    const bool up = whitened_exact(s, tilt, moved.data(), plus.data(), at_weight_pose);
     moved[static_cast<std::size_t>(j)] = v[j] - h;
-    const bool down = whitened_exact(s, tilt, moved.data(), minus.data());
+    const bool down = whitened_exact(s, tilt, moved.data(), minus.data(), at_weight_pose);
     moved[static_cast<std::size_t>(j)] = v[j];
     if (!up || !down) return false;
     jacobian.col(j) = (plus - minus) / (2.0 * h);

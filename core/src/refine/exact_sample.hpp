@@ -10,14 +10,16 @@
 
 namespace contactid::refinement {
 
-/// W (r - shift) at the values `v` of s.blocks (one each); false where a
-/// contact's condition is undefined at the pose.
-bool whitened_exact(const ExactSample& s, const TiltModel& tilt, const double* v, double* out);
+/// W (r - shift) at the values `v` of s.blocks (one each), at the sample's
+/// measured pose or (`at_weight_pose`) at the pose its neighbours predict;
+/// false where a contact's condition is undefined there.
+bool whitened_exact(const ExactSample& s, const TiltModel& tilt, const double* v, double* out,
+                    bool at_weight_pose = false);
 
 /// The same and its Jacobian by the blocks (s.residuals x s.blocks.size()),
 /// central differences with a step of 1e-7 (1 + |value|).
 bool whitened_exact_jacobian(const ExactSample& s, const TiltModel& tilt, const double* v,
-                             double* out, Eigen::MatrixXd& jacobian);
+                             double* out, Eigen::MatrixXd& jacobian, bool at_weight_pose = false);
 
 /// Sets s.whitening and s.shift at the values `v`: the residuals' first
 /// and second derivatives along each column of s.factor at the neighbours'

@@ -393,7 +393,11 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
     const auto ii = static_cast<Eigen::Index>(i), bb = static_cast<Eigen::Index>(b);
     RefinedParameter p;
     p.value = values[b];
-    p.std = result.std_scale * std::sqrt(std::max(0.0, C(ii, ii)));
+    // With exact conditions, ceres::Covariance's Jacobian is the one at the
+    // noisy poses, which overstates what the data say (crlb.cpp); the
+    // information at the neighbours' poses is the std then.
+    const double variance = problem.exact.empty() ? C(ii, ii) : info.covariance(bb, bb);
+    p.std = result.std_scale * std::sqrt(std::max(0.0, variance));
     p.crlb_std = std::sqrt(std::max(0.0, info.covariance(bb, bb)));
     p.start = problem.blocks[b].value;
     if (!(p.crlb_std <= options.max_std)) {

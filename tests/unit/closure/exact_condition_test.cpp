@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "build_budget.hpp"
 #include "exact_conditions.hpp"
 #include "peg_support.hpp"
 
@@ -23,7 +24,8 @@ double dense_minimum(const peg::Trig2& f) {
 TEST(ExactCondition, TheRimExtremumIsTheGlobalOne) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
-  for (int trial = 0; trial < 300; ++trial) {
+  // 6e7 evaluations: a tenth of them under the sanitizers.
+  for (int trial = 0; trial < for_this_build(300, 30); ++trial) {
     peg::Trig2 f{n(rng), n(rng), n(rng), n(rng), n(rng)};
     if (trial % 3 == 0) f.c2 = f.s2 = 0.0;  // one local minimum only
     if (trial % 3 == 1) f.c1 = f.s1 = 0.0;  // two minima of equal depth

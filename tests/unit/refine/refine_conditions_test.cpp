@@ -70,9 +70,10 @@ EstimationOptions two_pass_options() {
 }
 
 TEST(RefineConditions, NoisyOneHeadingPlacesTheHoleWithinItsStd) {
-  // Over 20 seeds (docs/accuracy.md): every |error| / std below 3, RMS of
-  // error / std 0.96-1.49 per parameter; the rows, on the same data, put r
-  // 6-8 std off. The limits below are guards a little above those figures.
+  // Over these 20 seeds: every |error| / std below 2.9, RMS of error / std
+  // 0.71-1.26 per parameter, chi2/dof 0.82-1.11; the rows, on the same data,
+  // put r 6.2 std off or more (50 seeds: docs/accuracy.md). The limits below
+  // are guards a little above those figures.
   const int seeds = for_this_build(20, 2);
   std::map<std::string, double> sum_sq;
   for (int seed = 1; seed <= seeds; ++seed) {
@@ -90,7 +91,7 @@ TEST(RefineConditions, NoisyOneHeadingPlacesTheHoleWithinItsStd) {
       ASSERT_TRUE(r.parameters.count(name)) << name;
       const RefinedParameter& p = r.parameters.at(name);
       const double z = (p.value - truth(sim, name)) / p.std;
-      EXPECT_LT(std::abs(z), 3.5) << "seed " << seed << " " << name;
+      EXPECT_LT(std::abs(z), 3.2) << "seed " << seed << " " << name;
       sum_sq[name] += z * z;
     }
     const RefinementResult rows =
@@ -102,7 +103,7 @@ TEST(RefineConditions, NoisyOneHeadingPlacesTheHoleWithinItsStd) {
     EXPECT_FALSE(rows.parameters.count("hole_center_y")) << "seed " << seed;
   }
   if (kSanitizedBuild) return;
-  for (const auto& [name, sq] : sum_sq) EXPECT_LT(std::sqrt(sq / seeds), 1.7) << name;
+  for (const auto& [name, sq] : sum_sq) EXPECT_LT(std::sqrt(sq / seeds), 1.45) << name;
 }
 
 }  // namespace
