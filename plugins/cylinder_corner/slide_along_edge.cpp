@@ -2,7 +2,7 @@
 // its own axis and along the edge, without spinning about its axis. Axial
 // coordinates (on either side) vary freely; tangential ones, such as the
 // contact's position around the cylinder, keep their value over a window.
-#include "contactid/plugin_api.hpp"
+#include "contactid/plugin_sdk.hpp"
 
 namespace contactid::cylinder {
 namespace {
@@ -10,20 +10,9 @@ namespace {
 class SlideAlongEdge final : public MotionConstraint {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{
+    static const PluginDescriptor d = sdk::motion_descriptor(
         "slide_along_edge",
-        PluginKind::motion_constraint,
-        "contact point sliding along a line of the object and a line of the environment",
-        nullptr,
-        0,
-        nullptr,
-        0,
-        nullptr,
-        0,
-        nullptr,
-        nullptr,
-        0,
-        0};
+        "contact point sliding along a line of the object and a line of the environment");
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

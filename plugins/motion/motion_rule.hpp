@@ -2,7 +2,7 @@
 // which coordinates an anticipated motion keeps constant over a window.
 #pragma once
 
-#include "contactid/plugin_api.hpp"
+#include "contactid/plugin_sdk.hpp"
 
 namespace contactid::motion {
 
@@ -32,20 +32,6 @@ class RuleConstraint final : public MotionConstraint {
   }
 };
 
-constexpr PluginDescriptor motion_descriptor(const char* name, const char* description) {
-  return PluginDescriptor{name,
-                          PluginKind::motion_constraint,
-                          description,
-                          nullptr,
-                          0,
-                          nullptr,
-                          0,
-                          nullptr,
-                          0,
-                          nullptr,
-                          nullptr,
-                          0,
-                          0};
-}
+using sdk::motion_descriptor;
 
 }  // namespace contactid::motion

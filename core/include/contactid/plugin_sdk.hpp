@@ -44,4 +44,24 @@ struct AffineViews {
         coordinate_columns(out.coordinate_columns, 3, coordinates) {}
 };
 
+/// The descriptor of a motion constraint, which has no parameters,
+/// coordinates, derived quantities, point label or exact condition:
+///
+///   static const PluginDescriptor d = sdk::motion_descriptor("my_motion", "...");
+constexpr PluginDescriptor motion_descriptor(const char* name, const char* description) {
+  return PluginDescriptor{name,
+                          PluginKind::motion_constraint,
+                          description,
+                          nullptr,
+                          0,
+                          nullptr,
+                          0,
+                          nullptr,
+                          0,
+                          nullptr,
+                          nullptr,
+                          0,
+                          0};
+}
+
 }  // namespace contactid::sdk

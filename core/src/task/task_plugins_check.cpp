@@ -17,6 +17,17 @@ bool declared(const TaskConfig& config, const std::string& name) {
   return config.find_parameter(name) != nullptr;
 }
 
+// The names of `lists` not declared under parameters:, each once, in order.
+std::vector<std::string> undeclared(const TaskConfig& config,
+                                    std::initializer_list<const std::vector<std::string>*> lists) {
+  std::vector<std::string> out;
+  for (const auto* list : lists)
+    for (const std::string& name : *list)
+      if (!declared(config, name) && std::find(out.begin(), out.end(), name) == out.end())
+        out.push_back(name);
+  return out;
+}
+
 }  // namespace
 
 void check_task_plugins(const TaskConfig& config,
@@ -45,22 +56,14 @@ void check_task_plugins(const TaskConfig& config,
         continue;
       }
       if (wanted != PluginKind::contact_model) continue;
-      std::vector<std::string> missing;
-      for (const auto* list : {&facts->parameters, &facts->derived})
-        for (const std::string& parameter : *list)
-          if (!declared(config, parameter) &&
-              std::find(missing.begin(), missing.end(), parameter) == missing.end())
-            missing.push_back(parameter);
+      const std::vector<std::string> missing =
+          undeclared(config, {&facts->parameters, &facts->derived});
       if (!missing.empty())
         problems.error(line, path,
                        "missing parameters: " + task_detail::join_names(missing) + " (plugin '" +
                            *name + "' estimates them; declare them under parameters:)");
       if (!config.estimation.refinement.exact_conditions) continue;
-      std::vector<std::string> unread;
-      for (const std::string& parameter : facts->exact_parameters)
-        if (!declared(config, parameter) &&
-            std::find(unread.begin(), unread.end(), parameter) == unread.end())
-          unread.push_back(parameter);
+      const std::vector<std::string> unread = undeclared(config, {&facts->exact_parameters});
       if (!unread.empty())
         problems.error(line, path,
                        "missing parameters: " + task_detail::join_names(unread) + " (the exact " +

@@ -12,6 +12,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "build_budget.hpp"
 #include "contactid/io/pose_io.hpp"
@@ -63,15 +65,22 @@ std::string example_task_text() {
   return text.str();
 }
 
-/// The example task with the first `from` replaced by `to`, written to the test's folder.
-std::string changed_task(const std::string& from, const std::string& to) {
+/// The example task with the first `from` of each pair replaced by its `to`,
+/// written to the test's folder.
+std::string changed_task(const std::vector<std::pair<std::string, std::string>>& changes) {
   std::string yaml = example_task_text();
-  const auto at = yaml.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) yaml.replace(at, from.size(), to);
+  for (const auto& [from, to] : changes) {
+    const auto at = yaml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) yaml.replace(at, from.size(), to);
+  }
   const std::string path = tmp("task.yaml");
   std::ofstream(path) << yaml;
   return path;
+}
+
+std::string changed_task(const std::string& from, const std::string& to) {
+  return changed_task({{from, to}});
 }
 
 std::size_t line_of(const std::string& text, const std::string& needle) {
@@ -316,16 +325,8 @@ TEST(RefinementCli, TheTiltSearchIsInResultJsonAndTheSummary) {
                          "--seed 4 --hole-tilt-x-deg 1.5 --output " +
                              log + " --truth " + truth_file);
   ASSERT_EQ(sim.code, 0) << sim.out;
-  std::string yaml = example_task_text();
-  for (const auto& [from, to] :
-       {std::pair<std::string, std::string>{"environment_tilt: false", "environment_tilt: true"},
-        {"tilt_search_deg: 0 ", "tilt_search_deg: 2 "}}) {
-    const auto at = yaml.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    yaml.replace(at, from.size(), to);
-  }
-  const std::string task = tmp("task.yaml");
-  std::ofstream(task) << yaml;
+  const std::string task = changed_task({{"environment_tilt: false", "environment_tilt: true"},
+                                         {"tilt_search_deg: 0 ", "tilt_search_deg: 2 "}});
   const CliRun r = run_estimate("--task " + task + " --input " + log + " --output " +
                                 tmp("R.json") + " --truth " + truth_file);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -373,16 +374,9 @@ TEST(RefinementCli, ExactConditionsRefineOneInsertionWhoseRimContactIsTangent) {
                          "5e-5 --orientation-noise-deg 0.05 --seed 3 --output " +
                              log + " --truth " + truth_file);
   ASSERT_EQ(sim.code, 0) << sim.out;
-  std::string yaml = example_task_text();
-  for (const auto& [from, to] :
-       {std::pair<std::string, std::string>{"exact_conditions: false", "exact_conditions: true"},
-        {"peg_radius:     {min: 0.0,", "peg_radius:     {min: 0.001,"}}) {
-    const auto at = yaml.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    yaml.replace(at, from.size(), to);
-  }
-  const std::string task = tmp("task.yaml");
-  std::ofstream(task) << yaml;
+  const std::string task =
+      changed_task({{"exact_conditions: false", "exact_conditions: true"},
+                    {"peg_radius:     {min: 0.0,", "peg_radius:     {min: 0.001,"}});
   const CliRun r = run_estimate("--task " + task + " --input " + log + " --output " +
                                 tmp("R.json") + " --truth " + truth_file);
   ASSERT_EQ(r.code, 0) << r.out;
