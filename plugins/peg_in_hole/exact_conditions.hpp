@@ -9,6 +9,8 @@
 //                                 distance to the peg's axis         - r
 //   c3, tip rim on the hole wall: max over the tip rim of the
 //                                 horizontal distance to the hole axis - R_h
+//   c4, tip rim on the hole rim:  max over the tip rim's two crossings of
+//                                 z = h of their distance to the hole axis - R_h
 //
 // The c2 and c3 extrema are over a squared distance that is a trigonometric
 // polynomial of degree 2 in the rim angle, solved to rounding (a grid, then
@@ -127,6 +129,31 @@ inline bool c3_exact(const PoseView& pose, std::span<const double> parameters,
   f.c2 = -0.5 * r * r * (u.squaredNorm() - v.squaredNorm());
   f.s2 = -r * r * u.dot(v);
   residuals[0] = std::sqrt(std::max(0.0, -trig2_minimum(f))) - parameters[4];
+  return true;
+}
+
+/// c4: the tip rim's crossings of the surface plane, the farther one on the
+/// hole rim. parameters: r, L, h, cx, cy, R_h. False where the tip rim does
+/// not cross z = h (or lies in it).
+inline bool c4_exact(const PoseView& pose, std::span<const double> parameters,
+                     std::span<double> residuals) {
+  const double r = parameters[0], L = parameters[1], h = parameters[2];
+  const auto rot = sdk::rotation(pose);
+  const Eigen::Vector3d tip = sdk::position(pose) + L * rot.col(2);
+  const Eigen::Vector3d u = rot.col(0), v = rot.col(1);
+  // z(a) = tip_z + r (cos a u_z + sin a v_z) = tip_z + S cos(a - phi).
+  const double S = r * std::hypot(u.z(), v.z());
+  if (!(S > 0.0)) return false;
+  const double c = (h - tip.z()) / S;
+  if (!(std::abs(c) < 1.0)) return false;
+  const double phi = std::atan2(v.z(), u.z()), half = std::acos(c);
+  const Eigen::Vector2d centre(parameters[3], parameters[4]);
+  double farthest = 0.0;
+  for (const double a : {phi + half, phi - half}) {
+    const Eigen::Vector3d point = tip + r * (std::cos(a) * u + std::sin(a) * v);
+    farthest = std::max(farthest, (point.head<2>() - centre).norm());
+  }
+  residuals[0] = farthest - parameters[5];
   return true;
 }
 

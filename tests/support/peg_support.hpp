@@ -3,12 +3,15 @@
 // simulator's samples of one phase as poses.
 #pragma once
 
+#include <Eigen/Core>
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "contactid/closure/state_system.hpp"
 #include "contactid/registry.hpp"
+#include "contactid/sim/peg_kinematics.hpp"
 #include "contactid/sim/simulate.hpp"
 #include "contactid/task/task_config.hpp"
 
@@ -75,6 +78,46 @@ inline std::vector<std::vector<PoseMatrix>> phase_poses(const Trajectory& trajec
     out.push_back(std::move(poses));
   }
   return out;
+}
+
+// c4 poses built independently of the plugin: the peg turned by (psi,
+// theta), its tip rim point at angle `a` (in M) placed on the hole rim point
+// at angle `gamma`.
+inline PoseMatrix tip_rim_on_rim(const sim::SimConfig& c, double psi, double theta, double a,
+                                 double gamma) {
+  const Eigen::Matrix3d R = sim::peg_orientation(psi, theta, 0.0);
+  const Eigen::Vector3d Q(c.hole_center_x + c.hole_radius * std::cos(gamma),
+                          c.hole_center_y + c.hole_radius * std::sin(gamma), c.surface_height);
+  const Eigen::Vector3d q_g(c.peg_radius * std::cos(a), c.peg_radius * std::sin(a), c.peg_length);
+  PoseMatrix pose;
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(pose.rotation.data()) = R;
+  Eigen::Map<Eigen::Vector3d>(pose.position.data()) = Q - R * q_g;
+  return pose;
+}
+
+// The oracle: the tip rim's crossings of z = h by sign changes on a dense
+// grid and bisection, and the largest distance of one from the hole axis.
+inline double farthest_crossing(const sim::SimConfig& c, const PoseMatrix& pose) {
+  const Eigen::Matrix3d R = pose.R();
+  const Eigen::Vector3d p(pose.position[0], pose.position[1], pose.position[2]);
+  const auto point = [&](double a) {
+    return Eigen::Vector3d(p + R * Eigen::Vector3d(c.peg_radius * std::cos(a),
+                                                   c.peg_radius * std::sin(a), c.peg_length));
+  };
+  const auto height = [&](double a) { return point(a).z() - c.surface_height; };
+  double farthest = -1.0;
+  constexpr int kSteps = 4096;
+  for (int i = 0; i < kSteps; ++i) {
+    double lo = 2.0 * M_PI * i / kSteps, hi = 2.0 * M_PI * (i + 1) / kSteps;
+    if ((height(lo) < 0) == (height(hi) < 0)) continue;
+    for (int k = 0; k < 200; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      ((height(mid) < 0) == (height(lo) < 0) ? lo : hi) = mid;
+    }
+    const Eigen::Vector3d x = point(0.5 * (lo + hi));
+    farthest = std::max(farthest, std::hypot(x.x() - c.hole_center_x, x.y() - c.hole_center_y));
+  }
+  return farthest;
 }
 
 inline double truth(const sim::SimResult& sim, const std::string& name) {

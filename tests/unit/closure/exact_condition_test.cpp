@@ -138,5 +138,46 @@ TEST(ExactCondition, TheUndersideModelCutsIntoTheRimUnderHeadingChanges) {
   EXPECT_LT(worst.c2, 1e-12);
 }
 
+std::vector<double> c4_truth(const sim::SimConfig& c) {
+  return {c.peg_radius,    c.peg_length,    c.surface_height,
+          c.hole_center_x, c.hole_center_y, c.hole_radius};
+}
+
+TEST(ExactCondition, TheTipRimOnTheHoleRimHoldsWhereItIsBuilt) {
+  const sim::SimConfig c;
+  const auto c4 = plugins().create_contact_model("c4_exact");
+  const std::vector<double> truth = c4_truth(c);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> psi(-M_PI, M_PI), theta(0.05, 0.4), a(-M_PI, M_PI),
+      off(-0.6, 0.6);
+  int built = 0;
+  // About one pose in twelve is a contact that can happen.
+  for (int trial = 0; trial < for_this_build(2000, 400); ++trial) {
+    // The peg leaning towards the hole over the rim point at psi + pi + off.
+    const double heading = psi(rng);
+    const PoseMatrix pose =
+        tip_rim_on_rim(c, heading, theta(rng), a(rng), heading + M_PI + off(rng));
+    // Only where the built point is the farther crossing, the other inside
+    // the rim: a contact that can happen.
+    if (std::abs(farthest_crossing(c, pose) - c.hole_radius) > 1e-12) continue;
+    ++built;
+    double r = 1.0;
+    ASSERT_TRUE(c4->exact_residual(pose.view(), truth, std::span<double>(&r, 1)));
+    EXPECT_NEAR(r, 0.0, 1e-12) << trial;
+    // A rim 0.1 mm larger leaves the tip rim 0.1 mm inside it.
+    std::vector<double> wider = truth;
+    wider[5] += 1e-4;
+    ASSERT_TRUE(c4->exact_residual(pose.view(), wider, std::span<double>(&r, 1)));
+    EXPECT_NEAR(r, -1e-4, 1e-12) << trial;
+  }
+  EXPECT_GT(built, for_this_build(100, 20));
+  // Lifted clear of the surface, the tip rim does not cross it.
+  PoseMatrix lifted = tip_rim_on_rim(c, 0.0, 0.2, 0.0, M_PI + 0.3);
+  lifted.position[2] += 0.01;
+  double r = 0.0;
+  EXPECT_FALSE(c4->exact_residual(lifted.view(), truth, std::span<double>(&r, 1)));
+  EXPECT_EQ(plugins().find("c4_exact")->exact_parameters.size(), 6u);
+}
+
 }  // namespace
 }  // namespace contactid::test

@@ -106,5 +106,46 @@ TEST(RefineConditions, NoisyOneHeadingPlacesTheHoleWithinItsStd) {
   for (const auto& [name, sq] : sum_sq) EXPECT_LT(std::sqrt(sq / seeds), 1.45) << name;
 }
 
+TEST(RefineConditions, AC4SegmentTakesPartByItsExactConditionAlone) {
+  // The exact insertion, then 60 samples of the tip rim resting on the hole
+  // rim while the peg rocks (built as contact 4, not by the simulator).
+  // Contact 4 has no rows: the two passes skip it, the refinement uses it.
+  const sim::SimConfig c = one_heading(0.0, 0.0);
+  const sim::SimResult sim = sim::simulate(c);
+  std::vector<PoseMatrix> poses = to_matrices(sim.trajectory);
+  const double period = poses[1].t - poses[0].t;
+  const std::size_t first = poses.size();
+  for (int k = 0; k < 60; ++k) {
+    const double x = k / 59.0;
+    const double heading = 0.1 * x;
+    PoseMatrix pose = tip_rim_on_rim(c, heading, 0.25 + 0.05 * std::sin(6.0 * x), -2.95 + 0.1 * x,
+                                     heading + M_PI - 0.6 + 0.1 * x);
+    ASSERT_NEAR(farthest_crossing(c, pose), c.hole_radius, 1e-12) << k;  // a possible contact
+    pose.t = poses.back().t + period;
+    poses.push_back(pose);
+  }
+  std::vector<Segment> segments = segments_from_labels({sim.trajectory});
+  segments.push_back({0, "c4", first, poses.size() - 1, poses[first].t, poses.back().t});
+  std::vector<StateModel> states = tangent_states();
+  states.push_back(state("c4", {{"c4", "c4_exact", "fixed_in_object"}}));
+  EstimationResult start = estimate_segments(states, {poses}, segments, labelled_options());
+  ASSERT_TRUE(start.circle);
+  for (auto& [name, p] : start.parameters) p.value += 3e-4;
+  start.circle->center += Eigen::Vector2d(3e-4, -3e-4);
+  start.circle->radius += 3e-4;
+  const RefinementResult r = refine(states, {poses}, start, small_noise(), exact_options());
+  ASSERT_TRUE(r.identifiable) << r.reason;
+  EXPECT_EQ(r.exact_states, (std::vector<std::string>{"c1", "c2", "c23", "c4"}));
+  for (const auto& name : peg_parameters())
+    EXPECT_NEAR(r.parameters.at(name).value, truth(sim, name), 1e-9) << name;
+  // Its samples are in the problem, one residual each: all but the first
+  // two, whose weights come from the poses their neighbours predict, across
+  // the jump from the simulated free motion to the built path (where the
+  // tip rim does not cross the surface).
+  const RefinementResult without =
+      refine(tangent_states(), {poses}, start, small_noise(), exact_options());
+  EXPECT_EQ(r.residuals, without.residuals + 58);
+}
+
 }  // namespace
 }  // namespace contactid::test
