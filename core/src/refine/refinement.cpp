@@ -491,6 +491,16 @@ RefinementResult refine(const std::vector<StateModel>& states,
                         const RefinementOptions& options) {
   if (!options.grasp_tilt && !options.environment_tilt)
     return refine_at(states, poses, start, noise, options, {});
+  if (options.exact_conditions) {
+    // Not built (the task check refuses the pair): see check_exact_conditions.
+    RefinementOptions by_rows = options;
+    by_rows.exact_conditions = false;
+    RefinementResult r = refine(states, poses, start, noise, by_rows);
+    r.notes.insert(r.notes.begin(),
+                   "the exact conditions are not combined with the tilts in this version: "
+                   "refined by rows");
+    return r;
+  }
   std::vector<std::string> notes;
   refinement::TiltModel tilt;
   tilt.free = {options.grasp_tilt, options.grasp_tilt, options.environment_tilt,

@@ -54,6 +54,7 @@ class NetworkCheck {
     check_circle_fit();
     check_tilt_pivot();
     check_tilt_search();
+    check_exact_conditions();
   }
 
  private:
@@ -224,6 +225,18 @@ class NetworkCheck {
                           std::to_string(side) + " cells, one pipeline run each (at most " +
                           std::to_string(kMaxTiltSearchSide) +
                           " across): raise tilt_search_step_deg or lower tilt_search_deg");
+  }
+
+  // Not built: the exact conditions with the tilts free (refine() refuses it
+  // too). On exact poses the solver did not converge with an environment
+  // tilt, and with a grasp tilt the two-pass start lost the circle.
+  void check_exact_conditions() {
+    const RefinementSettings& r = config_.estimation.refinement;
+    if (!r.exact_conditions || !(r.environment_tilt || r.grasp_tilt)) return;
+    const std::string at = "estimation.refinement.exact_conditions";
+    problems_.error(line(at), at,
+                    "cannot be combined with grasp_tilt or environment_tilt in this version: "
+                    "refine the tilts by rows, or the exact conditions without tilts");
   }
 
   void check_tilt_pivot() {

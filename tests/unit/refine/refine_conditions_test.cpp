@@ -106,6 +106,26 @@ TEST(RefineConditions, NoisyOneHeadingPlacesTheHoleWithinItsStd) {
   for (const auto& [name, sq] : sum_sq) EXPECT_LT(std::sqrt(sq / seeds), 1.45) << name;
 }
 
+TEST(RefineConditions, WithTheTiltsItRefinesByRowsAndSaysSo) {
+  // Not built: with a tilt free the refinement is by rows (the task check
+  // refuses the pair; TaskRefinement.ExactConditionsAreNotCombinedWithTheTilts).
+  sim::SimConfig c = one_heading(0.0, 0.0);
+  c.insertions = 3;
+  c.hole_tilt_x = 0.8 * sim::kDeg;
+  const sim::SimResult sim = sim::simulate(c);
+  const EstimationResult start = estimate_labelled({sim.trajectory}, two_pass_options());
+  RefinementOptions o = exact_options();
+  o.environment_tilt = true;
+  o.tilt_pivot = {"hole_center_x", "hole_center_y", "surface_height"};
+  const RefinementResult r =
+      refine(tangent_states(), {to_matrices(sim.trajectory)}, start, small_noise(), o);
+  EXPECT_TRUE(r.exact_states.empty());
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_EQ(r.notes.front(),
+            "the exact conditions are not combined with the tilts in this version: refined by "
+            "rows");
+}
+
 TEST(RefineConditions, AC4SegmentTakesPartByItsExactConditionAlone) {
   // The exact insertion, then 60 samples of the tip rim resting on the hole
   // rim while the peg rocks (built as contact 4, not by the simulator).

@@ -180,6 +180,16 @@ TEST(TaskRefinement, ExactConditionsAreReadAndReachTheOptions) {
                    .estimation.refinement.exact_conditions);
 }
 
+TEST(TaskRefinement, ExactConditionsAreNotCombinedWithTheTilts) {
+  std::string text = replaced(example_text(), kExact, "    exact_conditions: true");
+  text = replaced(text, kGraspTilt, "    grasp_tilt: true");
+  const auto f = parse_failure(text);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_PROBLEM(f, line_with(text, "exact_conditions: true"),
+                 "estimation.refinement.exact_conditions: cannot be combined with grasp_tilt or "
+                 "environment_tilt in this version");
+}
+
 TEST(TaskRefinement, AnEnvironmentTiltNeedsItsPivot) {
   std::string text = replaced(example_text(), kEnvironmentTilt, "    environment_tilt: true");
   text =

@@ -56,6 +56,8 @@ struct RefinementOptions {
   /// per-segment constants, no anticipated motion, the contact found where
   /// the surfaces touch (for the peg, wherever on the rim), with the circle's
   /// parameters read directly. Other states keep their rows, with a note.
+  /// Not combined with the tilts in this version: with grasp_tilt or
+  /// environment_tilt the refinement is by rows, with a note.
   bool exact_conditions = false;
   /// Plausibility bounds by name (as EstimationOptions::bounds): a state of
   /// the start outside them does not take part.
