@@ -64,6 +64,9 @@ std::string check_exact_condition(const PluginDescriptor& d) {
   if (d.exact_residual_count > kMaxExactResiduals)
     return "exact condition residual count is " + std::to_string(d.exact_residual_count) +
            " (at most " + std::to_string(kMaxExactResiduals) + ")";
+  if (d.exact_parameter_count > kMaxExactParameters)
+    return "exact condition parameter count is " + std::to_string(d.exact_parameter_count) +
+           " (at most " + std::to_string(kMaxExactParameters) + ")";
   if (d.kind != PluginKind::contact_model) return "a motion constraint with an exact condition";
   return check_names("exact condition parameter", d.exact_parameters, d.exact_parameter_count);
 }

@@ -147,14 +147,17 @@ struct PluginDescriptor {
   /// of its `parameters` argument (they may differ from `parameters` above:
   /// an exact condition of a rim contact reads the hole circle itself), and
   /// how many scalar conditions it gives per pose (1 to
-  /// kMaxExactResiduals). Null and 0 when the model has none.
+  /// kMaxExactResiduals; at most kMaxExactParameters parameters). Null and 0
+  /// when the model has none.
   const char* const* exact_parameters;
   std::uint32_t exact_parameter_count;
   std::uint32_t exact_residual_count;
 };
 
-/// The most residuals an exact condition may give per pose.
+/// The most residuals an exact condition may give per pose, and the most
+/// parameters it may read.
 inline constexpr std::uint32_t kMaxExactResiduals = 3;
+inline constexpr std::uint32_t kMaxExactParameters = 32;
 
 /// One tool pose. rotation is R row-major (a11 a12 a13 a21 ...), position p.
 /// Owned by the caller and valid only during the call it is passed to.

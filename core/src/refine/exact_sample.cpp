@@ -28,7 +28,7 @@ PoseMatrix turned(const ExactSample& s, const TiltModel& tilt, const PoseMatrix&
 // The raw residuals of every contact at `pose` (already turned).
 bool raw_residuals(const ExactSample& s, const PoseMatrix& pose, const double* v, double* out) {
   const PoseView view = pose.view();
-  double parameters[32];
+  double parameters[kMaxExactParameters];  // the registry refuses more
   Eigen::Index at = 0;
   for (std::size_t c = 0; c < s.state->contacts.size(); ++c) {
     const BoundContact& contact = s.state->contacts[c];

@@ -36,7 +36,7 @@ registry_fixture(TARGET dup_point_on_plane NAME test_point_on_plane FOLDER dup
                  DEFINITIONS [[FIXTURE_DESCRIPTION="duplicate copy (registry test fixture)"]])
 # bad/: every file here must be refused for its own reason.
 registry_fixture(TARGET no_alias NAME no_alias FOLDER bad SOURCE no_alias.cpp)
-foreach(variant wrong_abi no_factory bad_kind null_descriptor entry_throws bad_exact)
+foreach(variant wrong_abi no_factory bad_kind null_descriptor entry_throws bad_exact wide_exact)
   string(TOUPPER ${variant} upper)
   registry_fixture(TARGET ${variant} NAME ${variant} FOLDER bad SOURCE bad_entry.cpp
                    DEFINITIONS FIXTURE_${upper} FIXTURE_NAME="test_${variant}")

@@ -58,7 +58,8 @@ TEST_F(RegistryLoading, EveryBadFileIsRefusedOnceAndUnprefixedFilesAreIgnored) {
               ElementsAre("contactid_plugin_bad_exact.so", "contactid_plugin_bad_kind.so",
                           "contactid_plugin_entry_throws.so", "contactid_plugin_garbage.so",
                           "contactid_plugin_no_alias.so", "contactid_plugin_no_factory.so",
-                          "contactid_plugin_null_descriptor.so", "contactid_plugin_wrong_abi.so"));
+                          "contactid_plugin_null_descriptor.so", "contactid_plugin_wide_exact.so",
+                          "contactid_plugin_wrong_abi.so"));
 }
 
 TEST_F(RegistryLoading, NotALibraryKeepsTheLoaderMessage) {
@@ -89,6 +90,8 @@ TEST_F(RegistryLoading, InconsistentEntriesAreRefusedNamingTheProblem) {
   EXPECT_THAT(reason_for(registry_, "null_descriptor"), HasSubstr("descriptor is null"));
   EXPECT_THAT(reason_for(registry_, "bad_exact"),
               HasSubstr("'test_bad_exact': exact condition residual count is 7 (at most 3)"));
+  EXPECT_THAT(reason_for(registry_, "wide_exact"),
+              HasSubstr("'test_wide_exact': exact condition parameter count is 33 (at most 32)"));
 }
 
 TEST_F(RegistryLoading, EntryThatThrowsIsRefusedWithItsMessage) {
