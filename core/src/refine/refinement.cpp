@@ -107,7 +107,8 @@ double chi_square(const Problem& problem, const std::vector<double>& values) {
 constexpr int kMaxWeightRounds = 4;
 
 // Below this largest change of a global between rounds, relative to
-// (1 + |value|), the weights have settled (~1e-4 of a CRLB std here).
+// (1 + |value|), the weights have settled (for the peg, ~1e-6 of a
+// Cramér-Rao std of 2e-5 m).
 constexpr double kWeightsSettled = 1e-11;
 
 // Refreshes every exact sample's weights at `values` (a sample whose
@@ -272,6 +273,11 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem cp(problem_options);
+  // Huber at huber_scale noise stds on a sample's whitened residual norm.
+  const auto loss_for = [&options](Eigen::Index rows) -> ceres::LossFunction* {
+    if (!(options.huber_scale > 0.0)) return nullptr;
+    return new ceres::HuberLoss(options.huber_scale * std::sqrt(static_cast<double>(rows)));
+  };
   for (const SampleRows& s : problem.samples) {
     std::vector<std::size_t> blocks = blocks_of(s);
     auto* cost = new ceres::DynamicAutoDiffCostFunction<SampleCost, 4>(new SampleCost(s, blocks));
@@ -281,22 +287,14 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
       pointers.push_back(&values[b]);
     }
     cost->SetNumResiduals(static_cast<int>(s.A.rows()));
-    ceres::LossFunction* loss =
-        options.huber_scale > 0.0
-            ? new ceres::HuberLoss(options.huber_scale * std::sqrt(static_cast<double>(s.A.rows())))
-            : nullptr;
-    cp.AddResidualBlock(cost, loss, pointers);
+    cp.AddResidualBlock(cost, loss_for(s.A.rows()), pointers);
     result.residuals += static_cast<std::size_t>(s.A.rows());
   }
   for (const refinement::ExactSample& e : problem.exact) {
     std::vector<double*> pointers;
     for (std::size_t b : e.blocks) pointers.push_back(&values[b]);
-    ceres::LossFunction* loss =
-        options.huber_scale > 0.0
-            ? new ceres::HuberLoss(options.huber_scale *
-                                   std::sqrt(static_cast<double>(e.residuals)))
-            : nullptr;
-    cp.AddResidualBlock(new refinement::ExactCost(e, problem.tilt), loss, pointers);
+    cp.AddResidualBlock(new refinement::ExactCost(e, problem.tilt), loss_for(e.residuals),
+                        pointers);
     result.residuals += static_cast<std::size_t>(e.residuals);
   }
   result.samples = problem.samples.size() + problem.exact.size();
