@@ -65,6 +65,8 @@ estimation:                     # estimates over whole segments, once they are k
     huber_scale: 3.0            # noise stds per sample where the Huber loss turns linear; 0: plain least squares
     max_iterations: 100         # Ceres iterations
     misfit_limit: 4.0           # chi2/dof beyond which the contact models do not fit the data (a warning)
+    instruments: true           # correct the least squares with the neighbours' rows as instruments
+                                # (consistent under weak excitation; docs/accuracy.md)
     exact_conditions: false     # true: refine by the contacts' exact conditions, not their rows
                                 # (a real peg's c2 under heading changes; docs/accuracy.md)
     grasp_tilt: false           # true: also estimate the peg axis' tilt from G's z (2 angles, radians)

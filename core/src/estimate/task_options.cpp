@@ -61,6 +61,7 @@ RefinementOptions refinement_options(const TaskConfig& task) {
   o.misfit_limit = task.estimation.refinement.misfit_limit;
   o.max_iterations = task.estimation.refinement.max_iterations;
   o.exact_conditions = task.estimation.refinement.exact_conditions;
+  o.instruments = task.estimation.refinement.instruments;
   o.grasp_tilt = task.estimation.refinement.grasp_tilt;
   o.environment_tilt = task.estimation.refinement.environment_tilt;
   for (std::size_t a = 0; a < task.estimation.refinement.tilt_pivot.size() && a < 3; ++a)

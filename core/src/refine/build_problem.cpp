@@ -299,6 +299,7 @@ Problem build_problem(const std::vector<StateModel>& states,
           continue;
         sample.A = rows.rows.A - shift.A;
         sample.b = rows.rows.b - shift.b;
+        sample.Z = at_weight_pose.rows.A - shift.A;
         for (std::size_t j = 0; j < 6; ++j) {
           sample.dA[j] = Eigen::MatrixXd::Zero(sample.A.rows(), sample.A.cols());
           sample.db[j] = Eigen::VectorXd::Zero(sample.b.size());

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "block_map.hpp"
 #include "exact_sample.hpp"
 #include "whitened_residual.hpp"
 
@@ -29,32 +30,17 @@ Information fisher_information(const Problem& problem, const std::vector<double>
   for (const SampleRows& s : problem.samples) {
     const Eigen::VectorXd y = assemble_y(s.y, values);
     const Eigen::MatrixXd L = residual_factor(s, y);
-    // Sparse dy/d(blocks) gathered into the blocks this sample touches, then
-    // the free tilt angles: e = b + sum_k (g_k - at_k) (db_k - dA_k y) - A y.
-    std::vector<std::size_t> touched;
-    for (const YPartial& p : y_partials(s.y, values))
-      if (std::find(touched.begin(), touched.end(), p.block) == touched.end())
-        touched.push_back(p.block);
-    for (const TiltColumn& c : s.tilts) touched.push_back(c.block);
-    Eigen::MatrixXd M =
-        Eigen::MatrixXd::Zero(s.A.cols(), static_cast<Eigen::Index>(touched.size()));
-    for (const YPartial& p : y_partials(s.y, values)) {
-      const auto col = std::find(touched.begin(), touched.end(), p.block) - touched.begin();
-      M(p.entry, col) += p.value;
-    }
+    // e = b + sum_k (g_k - at_k) (db_k - dA_k y) - A y over the touched blocks.
+    const BlockMap map = block_map(s, values);
     Eigen::MatrixXd A_at = s.A;
     for (const TiltColumn& c : s.tilts) A_at += (values[c.block] - c.at) * c.dA;
-    Eigen::MatrixXd G = -(A_at * M);
+    Eigen::MatrixXd G = -(A_at * map.dy);
     for (std::size_t k = 0; k < s.tilts.size(); ++k) {
-      const auto col = static_cast<Eigen::Index>(touched.size() - s.tilts.size() + k);
+      const auto col = static_cast<Eigen::Index>(map.touched.size() - s.tilts.size() + k);
       G.col(col) += s.tilts[k].db - s.tilts[k].dA * y;
     }
     const Eigen::MatrixXd J = L.triangularView<Eigen::Lower>().solve(G);
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    for (std::size_t a = 0; a < touched.size(); ++a)
-      for (std::size_t b = 0; b < touched.size(); ++b)
-        info.fisher(static_cast<Eigen::Index>(touched[a]), static_cast<Eigen::Index>(touched[b])) +=
-            JtJ(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+    scatter_add(map.touched, J.transpose() * J, info.fisher);
   }
   // The exact conditions' information is taken at the pose the neighbours
   // predict, free of the sample's own noise: at its noisy pose the contact
@@ -69,12 +55,7 @@ Information fisher_information(const Problem& problem, const std::vector<double>
     if (!whitened_exact_jacobian(e, problem.tilt, exact_block_values(e, values).data(), r.data(), J,
                                  true))
       continue;
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    for (std::size_t a = 0; a < e.blocks.size(); ++a)
-      for (std::size_t b = 0; b < e.blocks.size(); ++b)
-        info.fisher(static_cast<Eigen::Index>(e.blocks[a]),
-                    static_cast<Eigen::Index>(e.blocks[b])) +=
-            JtJ(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+    scatter_add(e.blocks, J.transpose() * J, info.fisher);
   }
   // Column scaling makes the condition number independent of units (an angle
   // block against a length block).

@@ -48,6 +48,9 @@ struct SampleRows {
   std::array<Eigen::VectorXd, 6> db;
   std::vector<YEntry> y;          ///< one per column of A
   std::vector<TiltColumn> tilts;  ///< the free tilt angles (none for the rigid model)
+  /// The instruments: A at the neighbours' pose (as the weights), which
+  /// shares no noise with this sample (instrumented_solve.hpp).
+  Eigen::MatrixXd Z;
 };
 
 /// One sample's exact conditions (ContactModel::exact_residual) over every

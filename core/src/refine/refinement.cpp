@@ -7,12 +7,14 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "../estimate/derived_rows.hpp"
 #include "crlb.hpp"
 #include "exact_cost.hpp"
+#include "instrumented_solve.hpp"
 #include "refine_problem.hpp"
 #include "whitened_residual.hpp"
 
@@ -352,6 +354,18 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
     return result;
   }
 
+  // The least-squares solution corrected to the instrumented one, which is
+  // consistent under weak excitation (instrumented_solve.hpp).
+  std::optional<refinement::InstrumentedSolve> instrumented;
+  const std::vector<double> least_squares = values;
+  if (options.instruments && refinement::instrumentable(problem)) {
+    if (auto solve = refinement::instrumented_solve(problem, values, options.huber_scale);
+        solve.solved) {
+      instrumented = std::move(solve);
+    } else {
+      result.notes.push_back("instruments not used: " + solve.reason + " (weighted least squares)");
+    }
+  }
   const refinement::Information info =
       refinement::fisher_information(problem, values, options.condition_limit);
   result.condition_number = info.condition_number;
@@ -396,6 +410,10 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
     // information at the neighbours' poses is the std then.
     const double variance = problem.exact.empty() ? C(ii, ii) : info.covariance(bb, bb);
     p.std = result.std_scale * std::sqrt(std::max(0.0, variance));
+    if (instrumented)
+      p.std = std::sqrt(
+          std::max({0.0, result.std_scale * result.std_scale * instrumented->covariance(bb, bb),
+                    instrumented->empirical(bb, bb)}));
     p.crlb_std = std::sqrt(std::max(0.0, info.covariance(bb, bb)));
     p.start = problem.blocks[b].value;
     if (!(p.crlb_std <= options.max_std)) {
@@ -404,6 +422,25 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
       continue;
     }
     result.parameters[problem.blocks[b].name] = p;
+  }
+  if (instrumented) {
+    // How far the instruments moved the answer: a few std means least
+    // squares was biased here (weak excitation).
+    double moved = 0.0;
+    std::string which;
+    for (std::size_t b : globals) {
+      const auto it = result.parameters.find(problem.blocks[b].name);
+      if (it == result.parameters.end() || !(it->second.std > 0.0)) continue;
+      const double m = std::abs(values[b] - least_squares[b]) / it->second.std;
+      if (m >= moved) {
+        moved = m;
+        which = it->first;
+      }
+    }
+    std::ostringstream note;
+    note << "instrumented (the neighbours' rows as instruments): " << std::setprecision(2) << moved
+         << " std from the weighted least-squares solution at most (" << which << ")";
+    result.notes.push_back(note.str());
   }
   add_derived(problem, values, info.covariance, start, options, result);
   result.identifiable = !result.parameters.empty();

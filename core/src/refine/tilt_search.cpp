@@ -243,6 +243,9 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
       if (name.empty()) throw std::invalid_argument("tilt search: tilt_pivot is not set");
   RefinementOptions rigid = refinement;
   rigid.grasp_tilt = rigid.environment_tilt = false;
+  // A cell is scored by how well the rigid model fits (chi2), which the
+  // least-squares solution measures; the instruments correct a bias, not a fit.
+  rigid.instruments = false;
   const Eigen::Vector3d about = mean_position(poses);
 
   TiltSearchResult result;

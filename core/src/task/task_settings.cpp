@@ -70,14 +70,16 @@ void read_circle_fit(Context& ctx, const Entry& section, EstimationSettings& out
 
 void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out) {
   static const std::vector<std::string> keys = {
-      "enabled",          "huber_scale",         "max_iterations",   "misfit_limit",
-      "exact_conditions", "grasp_tilt",          "environment_tilt", "tilt_pivot",
-      "tilt_search_deg",  "tilt_search_step_deg"};
+      "enabled",     "huber_scale",      "max_iterations",      "misfit_limit",
+      "instruments", "exact_conditions", "grasp_tilt",          "environment_tilt",
+      "tilt_pivot",  "tilt_search_deg",  "tilt_search_step_deg"};
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
     if (e.key == "enabled") {
       if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.enabled = *b;
     } else if (e.key == "exact_conditions") {
       if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.exact_conditions = *b;
+    } else if (e.key == "instruments") {
+      if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.instruments = *b;
     } else if (e.key == "grasp_tilt") {
       if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.grasp_tilt = *b;
     } else if (e.key == "environment_tilt") {

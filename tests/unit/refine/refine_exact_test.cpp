@@ -48,8 +48,11 @@ TEST(RefineExact, RecoversEveryParameterFromAStartThatIsOff) {
 
 TEST(RefineExact, CeresCovarianceEqualsTheCramerRaoBound) {
   // At exact data the residuals vanish, so the terms in which the two differ
-  // (the weights' dependence on y, the loss) vanish too.
-  const RefinedRun run = refined_run(exact_config(), small_noise());
+  // (the weights' dependence on y, the loss) vanish too. The least-squares
+  // std is ceres::Covariance's.
+  RefinementOptions least_squares = refinement_options();
+  least_squares.instruments = false;
+  const RefinedRun run = refined_run(exact_config(), small_noise(), least_squares);
   ASSERT_TRUE(run.refined.identifiable) << run.refined.reason;
   for (const auto& name : peg_parameters()) {
     const RefinedParameter& p = run.refined.parameters.at(name);
@@ -57,6 +60,23 @@ TEST(RefineExact, CeresCovarianceEqualsTheCramerRaoBound) {
     EXPECT_NEAR(p.std / p.crlb_std, 1.0, 1e-6) << name;
   }
   EXPECT_LT(run.refined.condition_number, 1e3);
+}
+
+TEST(RefineExact, TheInstrumentedAnswerIsExactAndItsStdTheBound) {
+  // On exact data the neighbours' cubic predicts each pose to ~1e-7 of the
+  // motion, so the instruments are the regressors to that order and the
+  // sandwich is the inverse information: std / CRLB = 1 within 1e-3 (the
+  // empirical meat is ~0 here; measured 6e-5).
+  const RefinedRun run = refined_run(exact_config(), small_noise());
+  ASSERT_TRUE(run.refined.identifiable) << run.refined.reason;
+  bool noted = false;
+  for (const auto& n : run.refined.notes) noted = noted || n.rfind("instrumented", 0) == 0;
+  EXPECT_TRUE(noted);
+  for (const auto& name : peg_parameters()) {
+    const RefinedParameter& p = run.refined.parameters.at(name);
+    EXPECT_NEAR(p.value, truth(run.sim, name), 1e-9) << name;
+    EXPECT_NEAR(p.std / p.crlb_std, 1.0, 1e-3) << name;
+  }
 }
 
 TEST(RefineExact, OneInsertionFromOneHeadingRefinesWithTheRimPointsFree) {

@@ -112,5 +112,46 @@ TEST(RefineNoise, APegSpinningAboutItsAxisInC2AndC23IsRefinedAsWell) {
   expect_at_the_bound(config, for_this_build(50, 2), 1.25, 43, 50);
 }
 
+TEST(RefineNoise, WeakExcitationAtTightClearanceIsNotBiased) {
+  // 1% clearance with c23 from 4 deg to 2 deg: the peg hardly tilts where
+  // c23 pins r, L and h, and orientation noise in the rows' regressors biases
+  // the weighted least squares (over 30 CLI seeds: peg radius -149 um at a
+  // std of 54, -2.8 std; docs/accuracy.md). The instruments remove it.
+  // Bars (20 seeds): the instrumented peg radius is unbiased within 3
+  // standard errors of the mean of error / std and its RMS is no larger than
+  // the two-pass one; least squares on the same logs is more than 1.5 std
+  // off on average, so the case does excite the bias.
+  const int seeds = for_this_build(20, 2);
+  sim::SimConfig config;
+  config.position_noise = 0.05e-3;
+  config.orientation_noise = 0.05 * sim::kDeg;
+  config.hole_radius = 1.01 * config.peg_radius;
+  config.c23_start_tilt = 4.0 * sim::kDeg;
+  RefinementOptions least_squares = refinement_options();
+  least_squares.instruments = false;
+  double z_sum = 0.0, z_ls_sum = 0.0, sq = 0.0, two_pass_sq = 0.0;
+  int runs = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    config.seed = static_cast<std::uint64_t>(seed);
+    const RefinedRun run = refined_run(config, default_noise());
+    const RefinementResult ls = refined_again(run, default_noise(), least_squares);
+    ASSERT_TRUE(run.refined.identifiable) << seed << ": " << run.refined.reason;
+    ASSERT_TRUE(ls.identifiable) << seed << ": " << ls.reason;
+    const double r = truth(run.sim, "peg_radius");
+    const RefinedParameter& p = run.refined.parameters.at("peg_radius");
+    const RefinedParameter& q = ls.parameters.at("peg_radius");
+    z_sum += (p.value - r) / p.std;
+    z_ls_sum += (q.value - r) / q.std;
+    sq += (p.value - r) * (p.value - r);
+    const double e2 = run.two_pass.parameters.at("peg_radius").value - r;
+    two_pass_sq += e2 * e2;
+    ++runs;
+  }
+  if (kSanitizedBuild) return;
+  EXPECT_LT(std::abs(z_sum / runs), 3.0 / std::sqrt(runs));
+  EXPECT_LE(sq, two_pass_sq);
+  EXPECT_LT(z_ls_sum / runs, -1.5);
+}
+
 }  // namespace
 }  // namespace contactid::test

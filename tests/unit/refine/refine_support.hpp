@@ -33,12 +33,20 @@ struct RefinedRun {
   RefinementResult refined;
 };
 
-inline RefinedRun refined_run(const sim::SimConfig& config, const PoseNoise& noise) {
+inline RefinedRun refined_run(const sim::SimConfig& config, const PoseNoise& noise,
+                              const RefinementOptions& options = refinement_options()) {
   RefinedRun run{sim::simulate(config), {}, {}};
   run.two_pass = estimate_labelled({run.sim.trajectory}, labelled_options());
   const std::vector<std::vector<PoseMatrix>> poses{to_matrices(run.sim.trajectory)};
-  run.refined = refine(tangent_states(), poses, run.two_pass, noise, refinement_options());
+  run.refined = refine(tangent_states(), poses, run.two_pass, noise, options);
   return run;
+}
+
+/// The same run refined once more with other options (same log, same start).
+inline RefinementResult refined_again(const RefinedRun& run, const PoseNoise& noise,
+                                      const RefinementOptions& options) {
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(run.sim.trajectory)};
+  return refine(tangent_states(), poses, run.two_pass, noise, options);
 }
 
 }  // namespace contactid::test

@@ -114,7 +114,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{kIterations, "    max_iteration: 100",
                  "estimation.refinement.max_iteration: unknown key 'max_iteration'; did you mean "
                  "'max_iterations'? (allowed: enabled, huber_scale, max_iterations, "
-                 "misfit_limit, exact_conditions, grasp_tilt, environment_tilt, tilt_pivot, "
+                 "misfit_limit, instruments, exact_conditions, grasp_tilt, environment_tilt, "
+                 "tilt_pivot, "
                  "tilt_search_deg, tilt_search_step_deg)"},
         BadValue{kSearch, "    tilt_search_deg: 12",
                  "estimation.refinement.tilt_search_deg: must be from 0 (no search) to 10 "

@@ -59,6 +59,13 @@ struct RefinementOptions {
   /// Not combined with the tilts in this version: with grasp_tilt or
   /// environment_tilt the refinement is by rows, with a note.
   bool exact_conditions = false;
+  /// Correct the rows' weighted least-squares solution to the instrumented
+  /// one (the neighbours' rows as instruments, as the two-pass IV): it stays
+  /// consistent where the motion excites the parameters little (nearly
+  /// upright c23 at 1% clearance, where least squares is biased by several
+  /// std); the stds are its sandwich. Not with exact conditions or free
+  /// tilts (those refine by least squares, with a note).
+  bool instruments = true;
   /// Plausibility bounds by name (as EstimationOptions::bounds): a state of
   /// the start outside them does not take part.
   std::map<std::string, std::pair<double, double>> bounds;

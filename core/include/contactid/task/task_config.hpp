@@ -152,6 +152,9 @@ struct RefinementSettings {
   /// Refine by the contacts' exact conditions where every contact of a
   /// state has one (RefinementOptions::exact_conditions).
   bool exact_conditions = false;
+  /// Correct the rows' least-squares estimate with instruments
+  /// (RefinementOptions::instruments).
+  bool instruments = true;
   /// Relaxed assumptions (RefinementOptions): the held object's axis and the
   /// environment's axes tilted by angles the refinement estimates.
   bool grasp_tilt = false;

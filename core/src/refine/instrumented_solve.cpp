@@ -1,0 +1,118 @@
+#include "instrumented_solve.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "block_map.hpp"
+#include "whitened_residual.hpp"
+
+namespace contactid::refinement {
+namespace {
+
+// Gauss-Newton steps at most; from the least-squares solution the step is
+// below kSettled after 2-3 (only the rim angles make y nonlinear).
+constexpr int kMaxSteps = 10;
+// A step below this share of (1 + |value|) in every block ends the solve.
+constexpr double kSettled = 1e-12;
+
+struct Sums {
+  Eigen::MatrixXd M, S, empirical;
+  Eigen::VectorXd g;
+  std::size_t samples = 0;
+};
+
+Sums accumulate(const Problem& problem, const std::vector<double>& values, double huber_scale) {
+  const auto nb = static_cast<Eigen::Index>(problem.blocks.size());
+  Sums sums{Eigen::MatrixXd::Zero(nb, nb), Eigen::MatrixXd::Zero(nb, nb),
+            Eigen::MatrixXd::Zero(nb, nb), Eigen::VectorXd::Zero(nb), 0};
+  for (const SampleRows& s : problem.samples) {
+    const Eigen::VectorXd y = assemble_y(s.y, values);
+    const BlockMap map = block_map(s, values);
+    const Eigen::VectorXd e = s.b - s.A * y;
+    // W = C^-1 with C as the least-squares problem whitens (at the
+    // neighbours' pose, free of this sample's noise).
+    const Eigen::MatrixXd L = residual_factor(s, y);
+    const Eigen::MatrixXd Linv =
+        L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(L.rows(), L.cols()));
+    const Eigen::MatrixXd W = Linv.transpose() * Linv;
+    // The Huber loss' weight rho'(|L^-1 e|^2): the score is w J_Z^T W e, so
+    // the model's meat takes w^2.
+    double w = 1.0;
+    if (huber_scale > 0.0) {
+      const double norm = (Linv * e).norm();
+      const double a = huber_scale * std::sqrt(static_cast<double>(e.size()));
+      if (norm > a) w = a / norm;
+    }
+    const Eigen::MatrixXd JA = -(s.A * map.dy), JZ = -(s.Z * map.dy);
+    const Eigen::MatrixXd ZW = w * (JZ.transpose() * W);
+    const Eigen::VectorXd score = ZW * e;
+    scatter_add(map.touched, ZW * JA, sums.M);
+    scatter_add(map.touched, w * (ZW * JZ), sums.S);
+    scatter_add(map.touched, score * score.transpose(), sums.empirical);
+    for (std::size_t a = 0; a < map.touched.size(); ++a)
+      sums.g(static_cast<Eigen::Index>(map.touched[a])) += score(static_cast<Eigen::Index>(a));
+    ++sums.samples;
+  }
+  return sums;
+}
+
+}  // namespace
+
+bool instrumentable(const Problem& problem) {
+  if (!problem.exact.empty() || problem.samples.empty()) return false;
+  return std::all_of(problem.samples.begin(), problem.samples.end(), [](const SampleRows& s) {
+    return s.tilts.empty() && s.Z.rows() == s.A.rows() && s.Z.cols() == s.A.cols();
+  });
+}
+
+InstrumentedSolve instrumented_solve(const Problem& problem, std::vector<double>& values,
+                                     double huber_scale) {
+  InstrumentedSolve out;
+  const auto nb = static_cast<Eigen::Index>(values.size());
+  std::vector<double> x = values;
+  Sums sums;
+  for (int step = 0; step <= kMaxSteps; ++step) {
+    sums = accumulate(problem, x, huber_scale);
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(sums.M);
+    if (lu.rank() < nb) {
+      out.reason = "the instruments do not determine every block (rank " +
+                   std::to_string(lu.rank()) + " of " + std::to_string(nb) + ")";
+      return out;
+    }
+    if (step == kMaxSteps) break;
+    const Eigen::VectorXd delta = -lu.solve(sums.g);
+    if (!delta.allFinite()) {
+      out.reason = "the instrumented step is not finite";
+      return out;
+    }
+    double moved = 0.0;
+    for (Eigen::Index b = 0; b < nb; ++b) {
+      auto& v = x[static_cast<std::size_t>(b)];
+      moved = std::max(moved, std::abs(delta(b)) / (1.0 + std::abs(v)));
+      v += delta(b);
+    }
+    out.iterations = step + 1;
+    if (moved < kSettled) {
+      sums = accumulate(problem, x, huber_scale);
+      break;
+    }
+  }
+  const Eigen::MatrixXd Minv = sums.M.fullPivLu().inverse();
+  out.covariance = Minv * sums.S * Minv.transpose();
+  // Clustered by sample, with the small-sample factor of the two-pass
+  // (solve.hpp): g / (g - k).
+  const double g = static_cast<double>(sums.samples);
+  const double factor = g > static_cast<double>(nb) ? g / (g - static_cast<double>(nb)) : 1.0;
+  out.empirical = factor * Minv * sums.empirical * Minv.transpose();
+  out.solved = out.covariance.allFinite() && out.empirical.allFinite();
+  if (!out.solved) {
+    out.reason = "the instrumented covariance is not finite";
+    return out;
+  }
+  values = x;
+  return out;
+}
+
+}  // namespace contactid::refinement
