@@ -14,8 +14,11 @@ namespace {
 // Gauss-Newton steps at most; from the least-squares solution the step is
 // below kSettled after 2-3 (only the rim angles make y nonlinear).
 constexpr int kMaxSteps = 10;
-// A step below this share of (1 + |value|) in every block ends the solve.
-constexpr double kSettled = 1e-12;
+// A step below this share of every block's std ends the solve (a share of
+// the value alone would be rounding-bound on long logs) ...
+constexpr double kSettled = 1e-6;
+// ... as does one at rounding level (exact data: stds of ~1e-12 m).
+constexpr double kRounding = 1e-13;
 
 struct Sums {
   Eigen::MatrixXd M, S, empirical;
@@ -73,33 +76,44 @@ InstrumentedSolve instrumented_solve(const Problem& problem, std::vector<double>
   const auto nb = static_cast<Eigen::Index>(values.size());
   std::vector<double> x = values;
   Sums sums;
+  Eigen::MatrixXd Minv;
+  bool settled = false;
   for (int step = 0; step <= kMaxSteps; ++step) {
     sums = accumulate(problem, x, huber_scale);
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(sums.M);
+    // Rows and columns scaled to a unit diagonal: the blocks mix metres and
+    // radians, and the rank is judged on the scaled matrix.
+    Eigen::VectorXd d = sums.M.diagonal().cwiseAbs().cwiseSqrt();
+    for (Eigen::Index b = 0; b < nb; ++b) d(b) = d(b) > 0.0 ? 1.0 / d(b) : 1.0;
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(d.asDiagonal() * sums.M * d.asDiagonal());
     if (lu.rank() < nb) {
       out.reason = "the instruments do not determine every block (rank " +
                    std::to_string(lu.rank()) + " of " + std::to_string(nb) + ")";
       return out;
     }
-    if (step == kMaxSteps) break;
-    const Eigen::VectorXd delta = -lu.solve(sums.g);
+    Minv = d.asDiagonal() * lu.inverse() * d.asDiagonal();
+    if (settled) break;
+    if (step == kMaxSteps) {
+      out.reason =
+          "the instrumented step did not settle in " + std::to_string(kMaxSteps) + " steps";
+      return out;
+    }
+    const Eigen::VectorXd delta = -(Minv * sums.g);
     if (!delta.allFinite()) {
       out.reason = "the instrumented step is not finite";
       return out;
     }
-    double moved = 0.0;
+    const Eigen::VectorXd variance = (Minv * sums.S * Minv.transpose()).diagonal();
+    settled = true;
     for (Eigen::Index b = 0; b < nb; ++b) {
-      auto& v = x[static_cast<std::size_t>(b)];
-      moved = std::max(moved, std::abs(delta(b)) / (1.0 + std::abs(v)));
+      double& v = x[static_cast<std::size_t>(b)];
+      const double sd = std::sqrt(std::max(0.0, variance(b)));
+      settled = settled && (std::abs(delta(b)) < kSettled * sd ||
+                            std::abs(delta(b)) < kRounding * (1.0 + std::abs(v)));
       v += delta(b);
     }
     out.iterations = step + 1;
-    if (moved < kSettled) {
-      sums = accumulate(problem, x, huber_scale);
-      break;
-    }
+    // One more pass after the last step: the sums there give the covariance.
   }
-  const Eigen::MatrixXd Minv = sums.M.fullPivLu().inverse();
   out.covariance = Minv * sums.S * Minv.transpose();
   // Clustered by sample, with the small-sample factor of the two-pass
   // (solve.hpp): g / (g - k).
