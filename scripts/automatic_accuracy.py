@@ -120,7 +120,7 @@ def main():
     p.add_argument("--jobs", type=int, default=2)
     a = p.parse_args()
     first, last = (int(x) for x in a.seeds.split("-"))
-    bin_dir = (ROOT / a.build / "bin") if not Path(a.build).is_absolute() else Path(a.build) / "bin"
+    bin_dir = ROOT / a.build / "bin"  # an absolute --build replaces ROOT
     if not (bin_dir / "contactid-estimate").exists():
         sys.exit(f"no contactid-estimate in {bin_dir}: build first (scripts/test)")
     with tempfile.TemporaryDirectory() as tmp:

@@ -45,7 +45,7 @@ Sums accumulate(const Problem& problem, const std::vector<double>& values, doubl
     double w = 1.0;
     if (huber_scale > 0.0) {
       const double norm = (Linv * e).norm();
-      const double a = huber_scale * std::sqrt(static_cast<double>(e.size()));
+      const double a = huber_threshold(huber_scale, e.size());
       if (norm > a) w = a / norm;
     }
     const Eigen::MatrixXd JA = -(s.A * map.dy), JZ = -(s.Z * map.dy);

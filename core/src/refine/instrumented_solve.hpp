@@ -17,7 +17,7 @@
 // Solved by Gauss-Newton from the least-squares solution (J_A = -A dy/dtheta
 // in place of its derivative); with strong excitation the two agree to a
 // fraction of a std and the instrumented one is as precise (default
-// insertion: peg radius RMS 44.1 against 43.0 um).
+// insertion: peg radius RMS 44 against 43 um over 30 seeds).
 //
 // Its covariance is the sandwich M^-1 S M^-T, M = sum J_Z^T W J_A; the meat S
 // is the larger of the model's sum J_Z^T W J_Z (times the residuals' excess
@@ -37,8 +37,8 @@ namespace contactid::refinement {
 
 struct InstrumentedSolve {
   bool solved = false;
-  std::string reason;  ///< why not, when not solved
-  int iterations = 0;
+  std::string reason;          ///< why not, when not solved
+  int iterations = 0;          ///< Gauss-Newton steps taken
   Eigen::MatrixXd covariance;  ///< blocks x blocks (model meat, unscaled)
   Eigen::MatrixXd empirical;   ///< blocks x blocks (empirical meat)
 };
@@ -50,7 +50,8 @@ bool instrumentable(const Problem& problem);
 /// Moves `values` from the least-squares solution to the instrumented one.
 /// `huber_scale` (noise stds on a sample's whitened residual norm, 0: none)
 /// downweights a sample as the least-squares problem's Huber loss does.
-/// On failure (a singular M) `values` are left unchanged.
+/// On failure (M singular on its scaled diagonal, a step not finite, or no
+/// settling in 10 steps) `values` are left unchanged and `reason` says why.
 InstrumentedSolve instrumented_solve(const Problem& problem, std::vector<double>& values,
                                      double huber_scale);
 

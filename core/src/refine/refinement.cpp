@@ -278,7 +278,7 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
   // Huber at huber_scale noise stds on a sample's whitened residual norm.
   const auto loss_for = [&options](Eigen::Index rows) -> ceres::LossFunction* {
     if (!(options.huber_scale > 0.0)) return nullptr;
-    return new ceres::HuberLoss(options.huber_scale * std::sqrt(static_cast<double>(rows)));
+    return new ceres::HuberLoss(refinement::huber_threshold(options.huber_scale, rows));
   };
   for (const SampleRows& s : problem.samples) {
     std::vector<std::size_t> blocks = blocks_of(s);
@@ -438,7 +438,8 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
       }
     }
     std::ostringstream note;
-    note << "instrumented (the neighbours' rows as instruments): " << std::setprecision(2) << moved
+    note << "instrumented (the neighbours' rows as instruments, " << instrumented->iterations
+         << " steps): " << std::setprecision(2) << moved
          << " std from the weighted least-squares solution at most (" << which << ")";
     result.notes.push_back(note.str());
   }

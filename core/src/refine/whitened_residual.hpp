@@ -13,6 +13,13 @@ namespace contactid::refinement {
 /// defined where a row happens to be insensitive to the pose.
 inline constexpr double kCovarianceFloor = 1e-12;
 
+/// Where the Huber loss on a sample's whitened residual norm turns linear:
+/// `huber_scale` noise stds per row, scaled by the root of the sample's rows
+/// (the Ceres loss and the instrumented solve's weights agree on it).
+inline double huber_threshold(double huber_scale, Eigen::Index rows) {
+  return huber_scale * std::sqrt(static_cast<double>(rows));
+}
+
 /// `y` has one entry per column of s.A; `tilt` one per s.tilts (the angles'
 /// values; may be null when s.tilts is empty); `out` one per row. The noise
 /// directions d_k are held at the rows' own tilt (a degree moves them by
