@@ -36,19 +36,11 @@ class TipRimOnTable final : public ContactModel {
  public:
   // Read by the registry (and by --list-plugins) before any object exists.
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"tip_rim_on_table",
-                                    PluginKind::contact_model,
-                                    "peg tip rim on a table, at its lowest point (outside plugin)",
-                                    kParameters,
-                                    3,
-                                    kCoordinates,
-                                    2,
-                                    nullptr,  // no derived quantities
-                                    0,
-                                    nullptr,  // no environment points to collect
-                                    nullptr,  // no exact condition (ContactModel::exact_residual)
-                                    0,
-                                    0};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("tip_rim_on_table",
+                               "peg tip rim on a table, at its lowest point (outside plugin)")
+            .parameters(kParameters)
+            .coordinates(kCoordinates);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

@@ -24,19 +24,12 @@ const char* const kDerived[] = {kCylinderRadius};
 class CylinderOnCorner final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"cylinder_on_corner",
-                                    PluginKind::contact_model,
-                                    "cylinder's side on a fixed corner, contact on one generator",
-                                    kParameters,
-                                    3,
-                                    kCoordinates,
-                                    3,
-                                    kDerived,
-                                    1,
-                                    nullptr,
-                                    nullptr,
-                                    0,
-                                    0};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("cylinder_on_corner",
+                               "cylinder's side on a fixed corner, contact on one generator")
+            .parameters(kParameters)
+            .coordinates(kCoordinates)
+            .derived(kDerived);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

@@ -19,19 +19,11 @@ const CoordinateInfo kCoordinates[] = {{"w", Side::object, CoordinateKind::axial
 class CylinderOnEdge final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"cylinder_on_edge",
-                                    PluginKind::contact_model,
-                                    "cylinder's side across a fixed edge along the world's x axis",
-                                    kParameters,
-                                    3,
-                                    kCoordinates,
-                                    2,
-                                    nullptr,
-                                    0,
-                                    nullptr,
-                                    nullptr,
-                                    0,
-                                    0};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("cylinder_on_edge",
+                               "cylinder's side across a fixed edge along the world's x axis")
+            .parameters(kParameters)
+            .coordinates(kCoordinates);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

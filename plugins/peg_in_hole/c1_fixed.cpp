@@ -22,19 +22,13 @@ const char* const kExactParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
 class C1Fixed final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"c1_fixed",
-                                    PluginKind::contact_model,
-                                    "peg tip rim on the surface, contact point fixed on the peg",
-                                    kParameters,
-                                    2,
-                                    kCoordinates,
-                                    4,
-                                    kDerived,
-                                    1,
-                                    nullptr,
-                                    kExactParameters,
-                                    3,
-                                    1};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("c1_fixed",
+                               "peg tip rim on the surface, contact point fixed on the peg")
+            .parameters(kParameters)
+            .coordinates(kCoordinates)
+            .derived(kDerived)
+            .exact_condition(kExactParameters, 1);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

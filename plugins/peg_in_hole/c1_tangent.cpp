@@ -18,19 +18,12 @@ const char* const kExactParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
 class C1Tangent final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"c1_tangent",
-                                    PluginKind::contact_model,
-                                    "peg tip rim on the surface, contact at the lowest rim point",
-                                    kParameters,
-                                    3,
-                                    kCoordinates,
-                                    2,
-                                    nullptr,
-                                    0,
-                                    nullptr,
-                                    kExactParameters,
-                                    3,
-                                    1};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("c1_tangent",
+                               "peg tip rim on the surface, contact at the lowest rim point")
+            .parameters(kParameters)
+            .coordinates(kCoordinates)
+            .exact_condition(kExactParameters, 1);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

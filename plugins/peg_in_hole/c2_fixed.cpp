@@ -23,19 +23,13 @@ const char* const kExactParameters[] = {kPegRadius, kSurfaceHeight, kHoleCenterX
 class C2Fixed final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"c2_fixed",
-                                    PluginKind::contact_model,
-                                    "hole rim point on a fixed line of the peg's side",
-                                    kParameters,
-                                    1,
-                                    kCoordinates,
-                                    5,
-                                    kDerived,
-                                    1,
-                                    "rim",
-                                    kExactParameters,
-                                    5,
-                                    1};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("c2_fixed", "hole rim point on a fixed line of the peg's side")
+            .parameters(kParameters)
+            .coordinates(kCoordinates)
+            .derived(kDerived)
+            .point_label("rim")
+            .exact_condition(kExactParameters, 1);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

@@ -21,19 +21,13 @@ const char* const kExactParameters[] = {kPegRadius, kSurfaceHeight, kHoleCenterX
 class C2Tangent final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"c2_tangent",
-                                    PluginKind::contact_model,
-                                    "hole rim on the peg's side, on its underside generator",
-                                    kParameters,
-                                    2,
-                                    kCoordinates,
-                                    3,
-                                    nullptr,
-                                    0,
-                                    "rim",
-                                    kExactParameters,
-                                    5,
-                                    1};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("c2_tangent",
+                               "hole rim on the peg's side, on its underside generator")
+            .parameters(kParameters)
+            .coordinates(kCoordinates)
+            .point_label("rim")
+            .exact_condition(kExactParameters, 1);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

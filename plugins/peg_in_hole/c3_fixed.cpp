@@ -22,19 +22,14 @@ const char* const kExactParameters[] = {kPegRadius, kPegLength, kHoleCenterX, kH
 class C3Fixed final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"c3_fixed",
-                                    PluginKind::contact_model,
-                                    "peg rim point fixed on the peg sliding along the hole wall",
-                                    kParameters,
-                                    1,
-                                    kCoordinates,
-                                    5,
-                                    kDerived,
-                                    1,
-                                    "rim",
-                                    kExactParameters,
-                                    5,
-                                    1};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("c3_fixed",
+                               "peg rim point fixed on the peg sliding along the hole wall")
+            .parameters(kParameters)
+            .coordinates(kCoordinates)
+            .derived(kDerived)
+            .point_label("rim")
+            .exact_condition(kExactParameters, 1);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

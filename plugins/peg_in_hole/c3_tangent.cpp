@@ -20,19 +20,12 @@ const char* const kExactParameters[] = {kPegRadius, kPegLength, kHoleCenterX, kH
 class C3Tangent final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"c3_tangent",
-                                    PluginKind::contact_model,
-                                    "peg tip rim's leading point on the hole wall",
-                                    kParameters,
-                                    2,
-                                    kCoordinates,
-                                    3,
-                                    nullptr,
-                                    0,
-                                    "rim",
-                                    kExactParameters,
-                                    5,
-                                    1};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("c3_tangent", "peg tip rim's leading point on the hole wall")
+            .parameters(kParameters)
+            .coordinates(kCoordinates)
+            .point_label("rim")
+            .exact_condition(kExactParameters, 1);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

@@ -25,19 +25,10 @@ const char* const kExactParameters[] = {kPegRadius,   kPegLength,   kSurfaceHeig
 class C4Exact final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{"c4_exact",
-                                    PluginKind::contact_model,
-                                    "peg tip rim on the hole rim (exact condition only, no rows)",
-                                    nullptr,
-                                    0,
-                                    nullptr,
-                                    0,
-                                    nullptr,
-                                    0,
-                                    nullptr,
-                                    kExactParameters,
-                                    6,
-                                    1};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor("c4_exact",
+                               "peg tip rim on the hole rim (exact condition only, no rows)")
+            .exact_condition(kExactParameters, 1);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }

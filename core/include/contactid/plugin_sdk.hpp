@@ -44,6 +44,74 @@ struct AffineViews {
         coordinate_columns(out.coordinate_columns, 3, coordinates) {}
 };
 
+/// A contact model's descriptor, built by field name, each array's length
+/// taken from the array itself, so that no count is kept in step by hand:
+///
+///   const char* const kParameters[] = {"peg_radius", "surface_height"};
+///   const CoordinateInfo kCoordinates[] = {{"x", Side::environment, CoordinateKind::tangential}};
+///   static const PluginDescriptor d = sdk::ContactDescriptor("my_contact", "one line")
+///                                         .parameters(kParameters)
+///                                         .coordinates(kCoordinates)
+///                                         .exact_condition(kExactParameters, 1);
+///
+/// What is not set stays empty (null and 0): no parameters, coordinates,
+/// derived quantities, point label or exact condition.
+class ContactDescriptor {
+ public:
+  constexpr ContactDescriptor(const char* name, const char* description)
+      : d_{name,
+           PluginKind::contact_model,
+           description,
+           nullptr,
+           0,
+           nullptr,
+           0,
+           nullptr,
+           0,
+           nullptr,
+           nullptr,
+           0,
+           0} {}
+
+  template <std::uint32_t N>
+  constexpr ContactDescriptor& parameters(const char* const (&names)[N]) {
+    d_.parameters = names;
+    d_.parameter_count = N;
+    return *this;
+  }
+  template <std::uint32_t N>
+  constexpr ContactDescriptor& coordinates(const CoordinateInfo (&coordinates)[N]) {
+    d_.coordinates = coordinates;
+    d_.coordinate_count = N;
+    return *this;
+  }
+  template <std::uint32_t N>
+  constexpr ContactDescriptor& derived(const char* const (&names)[N]) {
+    d_.derived = names;
+    d_.derived_count = N;
+    return *this;
+  }
+  constexpr ContactDescriptor& point_label(const char* label) {
+    d_.point_label = label;
+    return *this;
+  }
+  /// The exact condition's parameters (in its argument order) and how many
+  /// residuals it gives per pose.
+  template <std::uint32_t N>
+  constexpr ContactDescriptor& exact_condition(const char* const (&parameters)[N],
+                                               std::uint32_t residuals) {
+    d_.exact_parameters = parameters;
+    d_.exact_parameter_count = N;
+    d_.exact_residual_count = residuals;
+    return *this;
+  }
+
+  constexpr operator PluginDescriptor() const { return d_; }
+
+ private:
+  PluginDescriptor d_;
+};
+
 /// The descriptor of a motion constraint, which has no parameters,
 /// coordinates, derived quantities, point label or exact condition:
 ///

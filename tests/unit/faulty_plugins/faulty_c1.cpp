@@ -36,19 +36,10 @@ const CoordinateInfo kCoordinates[] = {{"x", Side::environment, CoordinateKind::
 class FaultyC1 final : public ContactModel {
  public:
   static const PluginDescriptor& static_descriptor() {
-    static const PluginDescriptor d{FAULTY_NAME,
-                                    PluginKind::contact_model,
-                                    "deliberately broken c1_tangent (test fixture)",
-                                    kParameters,
-                                    3,
-                                    kCoordinates,
-                                    2,
-                                    nullptr,
-                                    0,
-                                    nullptr,
-                                    nullptr,
-                                    0,
-                                    0};
+    static const PluginDescriptor d =
+        sdk::ContactDescriptor(FAULTY_NAME, "deliberately broken c1_tangent (test fixture)")
+            .parameters(kParameters)
+            .coordinates(kCoordinates);
     return d;
   }
   const PluginDescriptor& descriptor() const override { return static_descriptor(); }
