@@ -1,24 +1,35 @@
 #!/usr/bin/env python3
-"""Issue 3's bars through contactid-estimate, on seeds the tests do not use.
+"""Issue 3's and issue 10's bars through contactid-estimate, on seeds the tests do not use.
 
-Simulates the default noisy insertion (0.05 mm / 0.05 deg, 50 Hz) for each
-noise seed and each setting, runs the shipped task on it (automatic
-segmentation; `--use-labels` with --labels), and prints per setting:
+Simulates, for each noise seed and each setting of the chosen cases, the
+default noisy insertion (`--cases issue3`: 0.05 mm / 0.05 deg, 50 Hz, one
+insertion; default, 1% clearance) or three insertions with compliance,
+bounces and rim slip (`--cases realistic`: 0.02, 0.05 and 0.1 mm / deg; and
+exact contacts at 0.05 mm), runs
+the shipped task on it (automatic segmentation; `--use-labels` with --labels),
+and prints per setting:
 
 * how many seeds meet each bar: every true boundary within +-5 samples,
   contact agreement >= 97%, every parameter of RESULT.json's `parameters`
   (the refined answer, what a user reads) within 3 std of the truth;
 * each boundary type's offsets (min, max, how many beyond 5 samples);
 * per parameter, for the refined answer and for the two-pass one: the mean
-  and spread of error / std, how many beyond 3, the mean error and RMS error
-  against the mean std (micrometres).
+  and spread of error / std, how many beyond 3, how many 95% intervals hold
+  the truth, the mean error and RMS error against the mean std (micrometres),
+  and the RMS error over the Cramer-Rao bound.
+
+The boundaries are the simulator's phase boundaries (its truth segments):
+a bounce (labelled free, shorter than the minimum segment) stays inside its
+phase, as in the tests `Realistic.*`; the agreement counts it as free.
 
 `--set key=value` changes one key of the task file (e.g. outlier_scale=5.0).
 docs/segmentation.md ("Through contactid-estimate") and docs/accuracy.md
-("Weak excitation at tight clearance") came from this (2026-12-22).
+("Weak excitation at tight clearance", "Estimates after the loop") came from
+this (2026-12-22).
 
     scripts/automatic_accuracy.py [--build build] [--seeds 31-60] [--labels]
-                                  [--set key=value ...] [--out DIR]
+                                  [--cases issue3|realistic] [--set key=value ...]
+                                  [--out DIR]
 """
 import argparse
 import concurrent.futures
@@ -33,10 +44,25 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples/peg_in_hole/task.yaml"
 NOISE = ["--position-noise", "5e-5", "--orientation-noise-deg", "0.05"]
-SETTINGS = {
-    "default insertion": [],
-    "1% clearance": ["--clearance-ratio", "0.01"],
-    "1% clearance, c23 from 4 deg": ["--clearance-ratio", "0.01", "--c23-start-tilt-deg", "4"],
+IMPERFECT = ["--insertions", "3", "--compliance", "5e-6", "--bounce-rate", "0.5",
+             "--rim-slip", "2e-4"]
+CASES = {
+    # issue 3: one insertion, 0.05 mm / 0.05 deg
+    "issue3": {
+        "default insertion": NOISE,
+        "1% clearance": NOISE + ["--clearance-ratio", "0.01"],
+        "1% clearance, c23 from 4 deg": NOISE + ["--clearance-ratio", "0.01",
+                                                 "--c23-start-tilt-deg", "4"],
+    },
+    # issue 10: three insertions with compliance, bounces and rim slip (docs/accuracy.md,
+    # "Realistic insertions"), at the three noise levels, and without them
+    "realistic": {
+        **{f"imperfect, {mm} mm / {mm} deg": IMPERFECT + ["--position-noise", f"{mm / 1000:g}",
+                                                         "--orientation-noise-deg", f"{mm:g}"]
+           for mm in (0.02, 0.05, 0.1)},
+        # the same three insertions without the imperfections: the ideal model's own figures
+        "exact contacts, 0.05 mm / 0.05 deg": ["--insertions", "3"] + NOISE,
+    },
 }
 
 
@@ -53,25 +79,54 @@ def task_text(changes):
 def run_one(bin_dir, task, out, seed, sim_args, labels):
     csv, truth, result = out / f"s{seed}.csv", out / f"s{seed}.json", out / f"r{seed}.json"
     subprocess.run([str(bin_dir / "contactid-simulate"), "--output", str(csv), "--truth",
-                    str(truth), "--seed", str(seed)] + NOISE + sim_args,
+                    str(truth), "--seed", str(seed)] + sim_args,
                    check=True, capture_output=True)
+    seg = out / f"g{seed}.csv"
     command = [str(bin_dir / "contactid-estimate"), "--task", str(task), "--input", str(csv),
-               "--output", str(result), "--threads", "1"] + (["--use-labels"] if labels else [])
+               "--output", str(result), "--segmentation", str(seg),
+               "--threads", "1"] + (["--use-labels"] if labels else [])
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         return {"seed": seed, "failed": done.stderr.strip().splitlines()[-1:]}
     r, t = json.loads(result.read_text()), json.loads(truth.read_text())["parameters"]
 
     def errors(block):
-        return {name: ((v["value"] - t[name]) / v["std"], v["value"] - t[name], v["std"])
+        bound = r.get("refinement", {}).get("parameters", {})
+        return {name: ((v["value"] - t[name]) / v["std"], v["value"] - t[name], v["std"],
+                       bound.get(name, {}).get("crlb_std"))
                 for name, v in r.get(block, {}).items() if v.get("std")}
 
     agreement = r.get("agreement", {})
+    truth_json = json.loads(truth.read_text())
     return {"seed": seed,
-            "boundaries": [(b["from"] + " -> " + b["to"], b["offset_samples"])
-                           for b in agreement.get("boundaries", [])],
+            "boundaries": phase_boundaries(truth_json["segments"], seg) if not labels else [],
             "agreement": agreement.get("per_sample_in_contact"),
             "refined": errors("parameters"), "two_pass": errors("two_pass_parameters")}
+
+
+def changes(states):
+    return [(i, states[i - 1], states[i]) for i in range(1, len(states))
+            if states[i] != states[i - 1]]
+
+
+def phase_boundaries(segments, seg_csv):
+    """Offsets of the simulator's phase boundaries (its truth segments, which leave the
+    bounces inside their phase) in the decided segmentation, matched as
+    compare_segmentations does (core/src/segment/agreement.cpp): the nearest decided change
+    between the same two states closer to the boundary than to its neighbours."""
+    phase = [None] * (segments[-1]["last_index"] + 1)
+    for s in segments:
+        phase[s["first_index"]:s["last_index"] + 1] = [s["state"]] * (
+            s["last_index"] - s["first_index"] + 1)
+    decided = [line.split(",")[1] for line in seg_csv.read_text().splitlines()[1:]]
+    truth, found = changes(phase), changes(decided)
+    offsets = []
+    for b, (here, before, after) in enumerate(truth):
+        lo = (truth[b - 1][0] + here) // 2 if b > 0 else 0
+        hi = (truth[b + 1][0] + here) // 2 if b + 1 < len(truth) else len(phase)
+        near = [at - here for at, f, t in found if (f, t) == (before, after) and lo <= at <= hi]
+        offsets.append((f"{before} -> {after}", min(near, key=abs) if near else None))
+    return offsets
 
 
 def report(name, runs, labels):
@@ -82,7 +137,7 @@ def report(name, runs, labels):
             print(f"  seed {r['seed']}: contactid-estimate failed: {r['failed']}")
     late = sum(any(o is None or abs(o) > 5 for _, o in r["boundaries"]) for r in ok)
     low = sum(r["agreement"] is not None and r["agreement"] < 0.97 for r in ok)
-    off = sum(max(abs(z) for z, _, _ in r["refined"].values()) > 3 for r in ok)
+    off = sum(max(abs(row[0]) for row in r["refined"].values()) > 3 for r in ok)
     if not labels:
         print(f"  seeds with a boundary beyond +-5 samples: {late}; with contact agreement "
               f"< 97%: {low}")
@@ -93,20 +148,30 @@ def report(name, runs, labels):
             kinds.setdefault(kind, []).append(offset)
     for kind, offsets in kinds.items():
         found = [o for o in offsets if o is not None]
-        print(f"  {kind:14s} offsets {min(found):+d} .. {max(found):+d}, beyond 5: "
+        span = f"{min(found):+d} .. {max(found):+d}" if found else "none matched"
+        print(f"  {kind:14s} offsets {span}, beyond 5: "
               f"{sum(abs(o) > 5 for o in found)}, unmatched: {len(offsets) - len(found)}")
-    print("  answer     parameter        z mean  z sd  |z|>3  mean err um  RMS um  mean std um")
+    # RMS / CRLB: the refined RMS error over the root mean square of the runs' Cramer-Rao
+    # bounds (issue 4's bar: <= 1.2); "95% in": runs whose +-1.96 std interval holds the
+    # truth (bar: 90-99%). A ratio from n runs has a relative standard error of about
+    # 1 / sqrt(2 n), so 30 runs cannot tell 1.05 from 1.2.
+    print("  answer     parameter        z mean  z sd  |z|>3  95% in  mean err um  RMS um"
+          "  mean std um  RMS/CRLB")
     for block in ("refined", "two_pass"):
         names = sorted({n for r in ok for n in r[block]})
         for n in names:
             rows = [r[block][n] for r in ok if n in r[block]]
-            z = [a for a, _, _ in rows]
+            z = [row[0] for row in rows]
             mean = sum(z) / len(z)
             sd = math.sqrt(sum((a - mean) ** 2 for a in z) / len(z))
-            err = [e * 1e6 for _, e, _ in rows]
+            err = [row[1] * 1e6 for row in rows]
+            rms = math.sqrt(sum(e * e for e in err) / len(err))
+            bounds = [row[3] * 1e6 for row in rows if row[3]]
+            ratio = (f"{rms / math.sqrt(sum(b * b for b in bounds) / len(bounds)):8.2f}"
+                     if len(bounds) == len(rows) else "       -")
             print(f"  {block:9s}  {n:15s}  {mean:+6.2f}  {sd:4.2f}  {sum(abs(a) > 3 for a in z):5d}"
-                  f"  {sum(err) / len(err):+11.1f}  {math.sqrt(sum(e * e for e in err) / len(err)):6.1f}"
-                  f"  {sum(s for _, _, s in rows) / len(rows) * 1e6:11.1f}")
+                  f"  {sum(abs(a) <= 1.96 for a in z):6d}  {sum(err) / len(err):+11.1f}  {rms:6.1f}"
+                  f"  {sum(row[2] for row in rows) / len(rows) * 1e6:11.1f}  {ratio}")
 
 
 def main():
@@ -114,6 +179,9 @@ def main():
     p.add_argument("--build", default="build", help="build folder with bin/ (default: build)")
     p.add_argument("--seeds", default="31-60", help="noise seeds, FIRST-LAST (default: 31-60)")
     p.add_argument("--labels", action="store_true", help="segment by the true labels")
+    p.add_argument("--cases", choices=sorted(CASES), default="issue3",
+                   help="issue3: one insertion, default and 1%% clearance (default); "
+                        "realistic: three imperfect insertions at 0.02, 0.05, 0.1 mm")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="change one key of the shipped task file")
     p.add_argument("--out", help="keep the logs and results here (default: a temporary folder)")
@@ -125,7 +193,7 @@ def main():
         sys.exit(f"no contactid-estimate in {bin_dir}: build first (scripts/test)")
     with tempfile.TemporaryDirectory() as tmp:
         base = Path(a.out or tmp)
-        for name, sim_args in SETTINGS.items():
+        for name, sim_args in CASES[a.cases].items():
             out = base / re.sub(r"[^a-z0-9]+", "_", name.lower())
             out.mkdir(parents=True, exist_ok=True)
             task = out / "task.yaml"
