@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <ostream>
+#include <string>
 
 namespace contactid::app {
 
@@ -27,6 +28,7 @@ nlohmann::json tilt_search_json(const TiltSearchResult& search) {
                      {"failure", c.failure}});
   nlohmann::json j = {{"found", search.found},
                       {"note", search.note},
+                      {"alternations", search.alternations},
                       {"polish_rounds", search.polish_rounds},
                       {"cells", cells}};
   if (search.found) {
@@ -42,7 +44,11 @@ void print_tilt_search(std::ostream& out, const TiltSearchResult& search) {
   if (search.found)
     out << "start at grasp (" << search.angles[0] * kDegrees << ", " << search.angles[1] * kDegrees
         << ") deg, environment (" << search.angles[2] * kDegrees << ", "
-        << search.angles[3] * kDegrees << ") deg after " << search.polish_rounds
+        << search.angles[3] * kDegrees << ") deg after "
+        << (search.alternations > 0
+                ? std::to_string(search.alternations) + " round(s) of searching each again, "
+                : std::string())
+        << search.polish_rounds
         << " round(s) of refining and segmenting again; the two-pass estimates and rim points "
            "below are in the tilted axes\n";
   else

@@ -171,6 +171,10 @@ class PairSearch {
   std::vector<TiltCell>& cells_;
 };
 
+// With both tilts: rounds of searching each pair's grid again with the other
+// held at its value.
+constexpr int kMaxAlternations = 2;
+
 // Rounds of refining the tilts and segmenting again at the refined ones.
 constexpr int kMaxPolishRounds = 3;
 
@@ -261,6 +265,26 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
       return result;
     }
     angles = best->cell.angles;
+  }
+  // The grasp's grid was scored with the environment upright, so its cell can
+  // absorb part of the environment's tilt (measured: the grasp 4.8 deg off and
+  // the environment right). Each pair's whole grid is searched again with the
+  // other held at its value (coordinate descent), until neither moves; a
+  // pair's new cell is taken only when it beats the best so far.
+  if (options.environment && options.grasp) {
+    for (int round = 0; round < kMaxAlternations; ++round) {
+      const std::array<double, 4> before = angles;
+      for (const std::size_t first : {std::size_t{0}, std::size_t{2}}) {
+        std::array<double, 4> held = angles;
+        held[first] = held[first + 1] = 0.0;
+        std::optional<Scored> again = search.run(first, held, options);
+        if (!again->cell.plausible || !better(again->cell, best->cell)) continue;
+        best = std::move(again);
+        angles = best->cell.angles;
+      }
+      result.alternations = round + 1;
+      if (angles == before) break;
+    }
   }
 
   // The pivot in W: the best cell's point, seen untilted about `about`,

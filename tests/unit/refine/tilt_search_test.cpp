@@ -183,6 +183,39 @@ TEST(TiltSearch, FindsAGraspTiltOfTwoDegreesAndTheRefinementRecoversEverything) 
   expect_within_3_std(r, s, {"grasp_tilt_x", "grasp_tilt_y"});
 }
 
+TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
+  // Grasp (-1.12, 1.29) deg and hole (2.13, 0.33) deg (scripts/tilt_search_accuracy.py,
+  // seed 118): the grasp's grid, scored with the environment upright, takes a cell
+  // 4.8 deg off that absorbs part of the hole tilt (grasp (1, -3) deg); the
+  // environment's grid then finds the hole tilt, and the grasp's grid searched again
+  // with the environment held there finds the grasp. Without that second search
+  // (kMaxAlternations = 0) the polished start stays 3.4 deg off in the grasp and the
+  // refinement does not fit (tried).
+  if (kSanitizedBuild) GTEST_SKIP() << "about 260 pipeline runs; the hole's search covers the code";
+  const sim::SimResult s = tilted(-1.12, 1.29, 2.13, 0.33, 118);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task(true, true);
+  const SegmentationSetup setup = setup_for(task);
+  RefinementOptions options = refinement_options(task);
+  EXPECT_FALSE(rigid_pipeline_copes(setup, poses, options, s));
+
+  TiltSearchOptions g = grid(3.0, 1.0);
+  g.environment = g.grasp = true;
+  const TiltSearchResult search = search_tilt(setup, poses, options, g);
+  ASSERT_TRUE(search.found) << search.note;
+  EXPECT_GE(search.alternations, 1);
+  EXPECT_GE(contact_agreement(search, s), 0.97);
+  EXPECT_TRUE(search.outcome.estimate.circle);
+  const char* const names[] = {"grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x",
+                               "environment_tilt_y"};
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_LE(std::abs(search.angles[k] - truth(s, names[k])), 0.25 * sim::kDeg) << names[k];
+  options.initial_tilt = search.angles;
+  const RefinementResult r =
+      refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
+  expect_within_3_std(r, s, {names[0], names[1], names[2], names[3]});
+}
+
 TEST(TiltSearch, AStartInTiltedAxesStaysThereWhenTheTiltIsDropped) {
   // The start a search gives (two-pass in the tilted axes, initial_tilt at
   // the tilt), with a Cramér-Rao limit no run meets: the environment tilt is

@@ -33,7 +33,8 @@ struct TiltSearchOptions {
   /// In that order because a grasp tilt absorbs part of a hole tilt (c2 and
   /// c23 see the peg's axis relative to the hole's), not the other way
   /// round: measured, with both tilted, the environment's grid first fitted
-  /// at no cell in 3 of 4 runs, the grasp's first fitted in 4 of 4.
+  /// at no cell in 3 of 4 runs, the grasp's first fitted in 4 of 4. Then
+  /// each pair's grid again with the other held (TiltSearchResult::alternations).
   bool environment = true;
   bool grasp = false;
 };
@@ -61,6 +62,10 @@ struct TiltSearchResult {
   /// `angles`.
   SegmentationOutcome outcome;
   std::vector<TiltCell> cells;  ///< every cell tried, in the order tried
+  /// With both tilts searched: the rounds of searching each pair's grid
+  /// again with the other held at its value, until neither moved, at most
+  /// 2; 0 with one tilt.
+  int alternations = 0;
   /// After the grid: how many times the tilts were refined from the start
   /// and the poses segmented again at the refined angles (until the
   /// segmentation stopped changing, at most 3). `angles`, `pivot` and
