@@ -44,6 +44,15 @@ struct AffineViews {
         coordinate_columns(out.coordinate_columns, 3, coordinates) {}
 };
 
+namespace detail {
+/// A descriptor with a name, kind and description and nothing else.
+constexpr PluginDescriptor bare_descriptor(const char* name, PluginKind kind,
+                                           const char* description) {
+  return PluginDescriptor{name,    kind, description, nullptr, 0, nullptr, 0,
+                          nullptr, 0,    nullptr,     nullptr, 0, 0};
+}
+}  // namespace detail
+
 /// A contact model's descriptor, built by field name, each array's length
 /// taken from the array itself, so that no count is kept in step by hand:
 ///
@@ -59,19 +68,7 @@ struct AffineViews {
 class ContactDescriptor {
  public:
   constexpr ContactDescriptor(const char* name, const char* description)
-      : d_{name,
-           PluginKind::contact_model,
-           description,
-           nullptr,
-           0,
-           nullptr,
-           0,
-           nullptr,
-           0,
-           nullptr,
-           nullptr,
-           0,
-           0} {}
+      : d_(detail::bare_descriptor(name, PluginKind::contact_model, description)) {}
 
   template <std::uint32_t N>
   constexpr ContactDescriptor& parameters(const char* const (&names)[N]) {
@@ -117,19 +114,7 @@ class ContactDescriptor {
 ///
 ///   static const PluginDescriptor d = sdk::motion_descriptor("my_motion", "...");
 constexpr PluginDescriptor motion_descriptor(const char* name, const char* description) {
-  return PluginDescriptor{name,
-                          PluginKind::motion_constraint,
-                          description,
-                          nullptr,
-                          0,
-                          nullptr,
-                          0,
-                          nullptr,
-                          0,
-                          nullptr,
-                          nullptr,
-                          0,
-                          0};
+  return detail::bare_descriptor(name, PluginKind::motion_constraint, description);
 }
 
 }  // namespace contactid::sdk
