@@ -10,7 +10,8 @@ largest |error| / std of each, the contact agreement and the chi2/dof, and per
 kind the RMS and maximum of the normalised errors with the search. The table
 in docs/accuracy.md ("With the tilt search") came from this (2026-12-21).
 
-    scripts/tilt_search_accuracy.py [--build build] [--kinds hole,grasp,both] [--out DIR]
+    scripts/tilt_search_accuracy.py [--build build] [--kinds hole,grasp,both] [--runs KIND=N]
+                                    [--out DIR]
 """
 import argparse
 import json
@@ -59,6 +60,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default=str(ROOT / "build"))
     ap.add_argument("--kinds", default="hole,grasp,both")
+    ap.add_argument("--runs", action="append", default=[], metavar="KIND=N",
+                    help="N runs of KIND instead of its default (the first ones are the table's)")
     ap.add_argument("--out", default=None, help="folder for the logs and results (default: a temporary one)")
     args = ap.parse_args()
     bin_dir = Path(args.build) / "bin"
@@ -66,7 +69,14 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     random.seed(2026)
     seed = 101
-    for kind, (runs, hole, grasp) in KINDS.items():
+    counts = {kind: runs for kind, (runs, _, _) in KINDS.items()}
+    for change in args.runs:
+        kind, n = change.split("=")
+        if kind not in counts:
+            sys.exit(f"--runs {change}: no kind {kind}")
+        counts[kind] = int(n)
+    for kind, (_, hole, grasp) in KINDS.items():
+        runs = counts[kind]
         task = searched_task(out, kind)
         all_z = []
         for _ in range(runs):
