@@ -42,6 +42,7 @@ segmentation:                   # which state each sample is in (docs/segmentati
                                 # at others: set it with window_seconds for logs above 50 Hz
   outlier_scale: 3.0            # spread of residuals no contact explains, in noise stds
   residual_cap: 25.0            # cap on a row's squared normalised residual (outliers)
+  lift_off_cost: 3.0            # cost per sample of a contact lost for a moment (a bounce); 1e9: off
   max_iterations: 10            # segmentation-estimation rounds
   r2_threshold: 0.99            # paper method: R^2 acceptance (paper: 0.99)
   condition_limit: 1.0e4        # paper method: column-scaled condition number limit

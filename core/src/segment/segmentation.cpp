@@ -19,6 +19,12 @@ constexpr double kNoiseFloor = 1e-9;
 DecoderNetwork network_of(const TaskConfig& task, std::size_t min_duration, double penalty) {
   DecoderNetwork net;
   for (const auto& s : task.states) net.states.push_back(s.name);
+  // The paper's scores are acceptance votes, not likelihoods: its decision
+  // stays the paper's, without the lift-off mixture.
+  if (task.segmentation.method == SegmentationMethod::likelihood) {
+    net.lift_off_cost = task.segmentation.lift_off_cost;
+    for (const auto& s : task.states) net.may_lift_off.push_back(!s.contacts.empty());
+  }
   const std::size_t S = net.states.size();
   auto index = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(net.states.begin(), net.states.end(), name) -
@@ -229,6 +235,10 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
         windows[k][state.name] = std::move(sc.windows);
       }
       const std::vector<std::size_t> path = decode_states(scores, setup.network);
+      // The path's own scores, a lifted-off sample at its full misfit: the
+      // lift-off decides where runs start and end, but a segmentation (or a
+      // tilt, tilt_search.cpp) is not made likelier by the samples it does
+      // not explain.
       round_scores[k] = std::move(scores);
       for (std::size_t i = 0; i < path.size(); ++i) {
         labels[k].push_back(setup.network.states[path[i]]);

@@ -12,11 +12,6 @@ namespace {
 
 constexpr double kImpossible = -std::numeric_limits<double>::infinity();
 
-double score_of(const Eigen::MatrixXd& scores, Eigen::Index i, std::size_t s) {
-  const double v = scores(i, static_cast<Eigen::Index>(s));
-  return std::isnan(v) ? kImpossible : v;
-}
-
 // log(exp(a) + exp(b)) without overflow; -inf is the identity.
 double log_add(double a, double b) {
   if (a == kImpossible) return b;
@@ -25,16 +20,33 @@ double log_add(double a, double b) {
   return hi + std::log1p(std::exp(std::min(a, b) - hi));
 }
 
+double score_of(const Eigen::MatrixXd& scores, Eigen::Index i, std::size_t s,
+                const DecoderNetwork& network) {
+  return decoder_emission(scores(i, static_cast<Eigen::Index>(s)), network, s);
+}
+
 // `caller` names the public function in the message: the one the user called.
 void check_shapes(const Eigen::MatrixXd& scores, const DecoderNetwork& network,
                   const char* caller) {
   const std::size_t S = network.states.size();
   if (static_cast<std::size_t>(scores.cols()) != S || network.allowed.size() != S ||
-      network.initial >= S || S == 0 || S > std::numeric_limits<std::uint16_t>::max())
+      (!network.may_lift_off.empty() && network.may_lift_off.size() != S) ||
+      !(network.lift_off_cost >= 0.0) || network.initial >= S || S == 0 ||
+      S > std::numeric_limits<std::uint16_t>::max())
     throw std::invalid_argument(std::string(caller) + ": scores and network do not match");
 }
 
 }  // namespace
+
+double decoder_emission(double score, const DecoderNetwork& network, std::size_t s) {
+  const double own = std::isnan(score) ? kImpossible : score;
+  // NaN stays impossible: the state cannot be evaluated there at all, which
+  // a lost contact does not change.
+  if (own == kImpossible || network.may_lift_off.empty() || !network.may_lift_off[s] ||
+      network.lift_off_cost == std::numeric_limits<double>::infinity())
+    return own;
+  return log_add(own, -network.lift_off_cost);
+}
 
 void forward_first(std::span<const double> scores, const DecoderNetwork& network, std::size_t chain,
                    std::span<double> alpha) {
@@ -42,7 +54,7 @@ void forward_first(std::span<const double> scores, const DecoderNetwork& network
   auto at = [m](std::size_t s, std::size_t k) { return s * m + k; };
   std::fill(alpha.begin(), alpha.end(), kImpossible);
   for (std::size_t s = 0; s < S; ++s)
-    alpha[at(s, 0)] = (std::isnan(scores[s]) ? kImpossible : scores[s]) -
+    alpha[at(s, 0)] = decoder_emission(scores[s], network, s) -
                       (s == network.initial ? 0.0 : network.initial_cost);
 }
 
@@ -53,7 +65,7 @@ void forward_next(std::span<const double> previous, std::span<const double> scor
   const double* a = previous.data();
   double* here = alpha.data();
   for (std::size_t s = 0; s < S; ++s) {
-    const double own = std::isnan(scores[s]) ? kImpossible : scores[s];
+    const double own = decoder_emission(scores[s], network, s);
     double enter = m == 1 ? a[at(s, 0)] : kImpossible;
     for (std::size_t p = 0; p < S; ++p)
       if (p != s && network.allowed[p][s])
@@ -142,12 +154,13 @@ Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNet
   for (std::size_t i = n - 1; i-- > 0;) {
     const auto ii = static_cast<Eigen::Index>(i + 1);
     for (std::size_t s = 0; s < S; ++s) {
-      const double next_own = score_of(scores, ii, s);
+      const double next_own = score_of(scores, ii, s, network);
       for (std::size_t k = 0; k + 1 < m; ++k) before[at(s, k)] = next_own + beta[at(s, k + 1)];
       double last = next_own + beta[at(s, m - 1)];  // staying
       for (std::size_t q = 0; q < S; ++q)
         if (q != s && network.allowed[s][q])
-          last = log_add(last, score_of(scores, ii, q) - network.switch_cost + beta[at(q, 0)]);
+          last = log_add(last,
+                         score_of(scores, ii, q, network) - network.switch_cost + beta[at(q, 0)]);
       before[at(s, m - 1)] = last;
     }
     std::swap(beta, before);
@@ -169,7 +182,8 @@ std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
 
   std::vector<double> value(S * m, kImpossible), next(S * m);
   for (std::size_t s = 0; s < S; ++s)
-    value[at(s, 0)] = score_of(scores, 0, s) - (s == network.initial ? 0.0 : network.initial_cost);
+    value[at(s, 0)] =
+        score_of(scores, 0, s, network) - (s == network.initial ? 0.0 : network.initial_cost);
   // entered_from[i*S + s]: the state whose chain end led into (s, 0) at i (s: stayed, m == 1).
   // stayed[i*S + s]: (s, m - 1) at i came from (s, m - 1) rather than (s, m - 2).
   std::vector<std::uint16_t> entered_from(n * S);
@@ -188,7 +202,7 @@ std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
           from = p;
         }
       }
-      const double own = score_of(scores, ii, s);
+      const double own = score_of(scores, ii, s, network);
       next[at(s, 0)] = best + own;
       entered_from[i * S + s] = static_cast<std::uint16_t>(from);
       for (std::size_t k = 1; k + 1 < m; ++k) next[at(s, k)] = value[at(s, k - 1)] + own;

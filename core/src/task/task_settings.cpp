@@ -167,6 +167,7 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
                                                 "switch_penalty_rate",
                                                 "outlier_scale",
                                                 "residual_cap",
+                                                "lift_off_cost",
                                                 "max_iterations"};
   std::map<std::string, std::size_t> line_of;
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
@@ -191,6 +192,14 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x > 0.0; }, "must be positive"))
         out.residual_cap = *v;
+    } else if (e.key == "lift_off_cost") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
+        out.lift_off_cost = *v;
+    } else if (e.key == "lift_off_cost") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
+        out.lift_off_cost = *v;
     } else if (e.key == "max_iterations") {
       if (auto n = read_count(ctx, e, 1, "must be at least 1")) out.max_iterations = *n;
     } else if (e.key == "window") {

@@ -1,6 +1,8 @@
 // The task network's Viterbi decoder against sequences worked out by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "contactid/segment/state_decoder.hpp"
 
 namespace contactid {
@@ -35,6 +37,28 @@ TEST(Decoder, ShortBlipCostsMoreThanItExplains) {
   std::vector<std::size_t> truth = {0, 1, 1, 1, 2, 1, 1, 1};
   const auto out = decode_states(scores_favouring(truth, 1.5), chain(1, 1.0));
   EXPECT_EQ(out[4], 1u);
+}
+
+// A contact touched, lost for two samples (a bounce) and held: with the
+// minimum duration longer than the touch, the run can only start at the
+// touch by taking the bounce in. Without lift-off that costs the bounce's
+// bad scores and the run starts after it; with it, the touch is the start.
+TEST(Decoder, LiftOffLetsARunStartBeforeABounce) {
+  const Eigen::Index n = 40;
+  Eigen::MatrixXd s = Eigen::MatrixXd::Zero(n, 3);
+  s.col(2).setConstant(-100.0);  // never b
+  for (Eigen::Index i = 0; i < n; ++i) s(i, 1) = i < 10 ? -30.0 : 3.0;
+  s(15, 1) = s(16, 1) = -30.0;  // the bounce: a does not fit, free does
+  DecoderNetwork net = chain(10, 50.0);
+  std::vector<std::size_t> path = decode_states(s, net);
+  EXPECT_EQ(std::find(path.begin(), path.end(), 1u) - path.begin(), 17);
+  net.lift_off_cost = 5.0;
+  net.may_lift_off = {0, 1, 1};
+  path = decode_states(s, net);
+  EXPECT_EQ(std::find(path.begin(), path.end(), 1u) - path.begin(), 10);
+  // Not a way to take in free motion: the samples before the touch, where a
+  // fits no better than through the mixture, stay free.
+  for (Eigen::Index i = 0; i < 10; ++i) EXPECT_EQ(path[static_cast<std::size_t>(i)], 0u) << i;
 }
 
 TEST(Decoder, DisallowedTransitionIsNeverTaken) {
@@ -90,6 +114,12 @@ TEST(Decoder, NaNScoresAreImpossible) {
 
 TEST(Decoder, MismatchedShapesAreRefused) {
   EXPECT_THROW(decode_states(Eigen::MatrixXd::Zero(4, 2), chain(1, 1.0)), std::invalid_argument);
+  DecoderNetwork net = chain(1, 1.0);
+  net.may_lift_off = {0, 1};  // one flag short
+  EXPECT_THROW(decode_states(Eigen::MatrixXd::Zero(4, 3), net), std::invalid_argument);
+  net.may_lift_off = {0, 1, 1};
+  net.lift_off_cost = -1.0;
+  EXPECT_THROW(decode_states(Eigen::MatrixXd::Zero(4, 3), net), std::invalid_argument);
 }
 
 }  // namespace

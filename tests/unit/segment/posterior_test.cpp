@@ -20,6 +20,13 @@ DecoderNetwork network(std::size_t min_duration, double switch_cost, double init
   return n;
 }
 
+// A sample's emission, worked out here: the score, or for a state that may
+// lift off the mixture with a sample that scores 0 at the lift-off's cost.
+double emission(double score, const DecoderNetwork& net, std::size_t s) {
+  if (net.may_lift_off.empty() || !net.may_lift_off[s]) return score;
+  return std::log(std::exp(score) + std::exp(-net.lift_off_cost));
+}
+
 // The objective of decode_states for `path`, or -inf when it breaks a rule.
 double objective(const std::vector<std::size_t>& path, const Eigen::MatrixXd& scores,
                  const DecoderNetwork& net) {
@@ -35,7 +42,8 @@ double objective(const std::vector<std::size_t>& path, const Eigen::MatrixXd& sc
       run = 0;
     }
     ++run;
-    v += scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(path[i]));
+    v += emission(scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(path[i])), net,
+                  path[i]);
   }
   return run < m ? -std::numeric_limits<double>::infinity() : v;
 }
@@ -78,6 +86,23 @@ TEST(StatePosteriors, EqualTheEnumeratedMarginals) {
           << "min_duration " << min_duration << " seed " << seed << "\n"
           << fast << "\n\n"
           << oracle;
+    }
+}
+
+TEST(StatePosteriors, WithLiftOffEqualTheEnumeratedMarginals) {
+  for (std::size_t min_duration : {1u, 3u})
+    for (double cost : {0.0, 1.0, 4.0}) {
+      const Eigen::MatrixXd scores = random_scores(9, 20 + static_cast<unsigned>(cost));
+      DecoderNetwork net = network(min_duration, 1.0, 2.0);
+      net.lift_off_cost = cost;
+      net.may_lift_off = {0, 1, 1};
+      const Eigen::MatrixXd fast = state_posteriors(scores, net);
+      EXPECT_LT((fast - brute_force(scores, net)).cwiseAbs().maxCoeff(), 1e-12)
+          << "min_duration " << min_duration << " cost " << cost;
+      // The mixture is what it adds: without it the marginals differ.
+      EXPECT_GT(
+          (fast - state_posteriors(scores, network(min_duration, 1.0, 2.0))).cwiseAbs().maxCoeff(),
+          1e-3);
     }
 }
 

@@ -35,7 +35,10 @@ std::vector<double> enumerated_filter(const std::vector<std::vector<double>>& sc
     double objective = seq[0] == net.initial ? 0.0 : -net.initial_cost;
     std::size_t run = 1;
     for (std::size_t i = 0; i < n && valid; ++i) {
-      objective += scores[i][seq[i]];
+      const double own = scores[i][seq[i]];
+      objective += net.may_lift_off.empty() || !net.may_lift_off[seq[i]]
+                       ? own
+                       : std::log(std::exp(own) + std::exp(-net.lift_off_cost));
       if (i == 0) continue;
       if (seq[i] == seq[i - 1]) {
         ++run;
@@ -79,6 +82,21 @@ TEST(ForwardFilter, EqualsTheEnumeratedPrefixesForMinimumDurationsOneToThree) {
               << "m " << m << " seed " << seed << " t " << t << " s " << s;
       }
     }
+  }
+}
+
+// The lift-off mixture (a bounce) reaches the streaming filter too.
+TEST(ForwardFilter, WithLiftOffEqualsTheEnumeratedPrefixes) {
+  DecoderNetwork net = three_states(2);
+  net.lift_off_cost = 1.0;
+  net.may_lift_off = {0, 1, 1};
+  const auto scores = random_scores(7, 3, 31);
+  ForwardFilter filter(net);
+  for (std::size_t t = 0; t < scores.size(); ++t) {
+    filter.push(scores[t]);
+    const auto expected = enumerated_filter(scores, net, t);
+    for (std::size_t s = 0; s < 3; ++s)
+      EXPECT_NEAR(filter.posterior()[s], expected[s], 1e-12) << "t " << t << " s " << s;
   }
 }
 

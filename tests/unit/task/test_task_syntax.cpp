@@ -44,12 +44,12 @@ TEST(TaskSyntax, UnknownKeyInSegmentationSuggests) {
   const auto f = parse_failure(text);
   EXPECT_PROBLEM(f, line_with(text, "widnow"),
                  "segmentation.widnow: unknown key 'widnow'; did you mean 'window'?");
-  EXPECT_PROBLEM(
-      f, line_with(text, "widnow"),
-      "(allowed: method, window, window_seconds, window_stride, "
-      "window_stride_seconds, alignment, r2_threshold, "
-      "condition_limit, estimator, min_segment_samples, min_segment_seconds, "
-      "switch_penalty, switch_penalty_rate, outlier_scale, residual_cap, max_iterations)");
+  EXPECT_PROBLEM(f, line_with(text, "widnow"),
+                 "(allowed: method, window, window_seconds, window_stride, "
+                 "window_stride_seconds, alignment, r2_threshold, "
+                 "condition_limit, estimator, min_segment_samples, min_segment_seconds, "
+                 "switch_penalty, switch_penalty_rate, outlier_scale, residual_cap, lift_off_cost, "
+                 "max_iterations)");
   EXPECT_EQ(test::problem_count(f->what), 1u);
 }
 

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -21,13 +22,27 @@ struct DecoderNetwork {
   std::size_t min_duration = 1;  ///< samples per run, >= 1
   double switch_cost = 50.0;     ///< subtracted per change of state (a dwell-time prior)
   double initial_cost = 10.0;    ///< subtracted when a trial starts elsewhere than `initial`
+  /// Lift-off (a bounce): a sample of a state marked in `may_lift_off` may
+  /// have lost its contact for a moment and look like the reference state
+  /// (score 0) at this log-prior cost, without the run ending. Its emission
+  /// is then log(exp(score) + exp(-lift_off_cost)) (the mixture), so a
+  /// contact's run survives a bounce shorter than the minimum duration
+  /// instead of starting after it. Infinity (the default): no lift-off.
+  double lift_off_cost = std::numeric_limits<double>::infinity();
+  std::vector<unsigned char> may_lift_off;  ///< per state; empty: none may
 };
 
-/// Maximises sum_i scores(i, s_i) - switch_cost * (number of changes) -
+/// A sample's emission of state s as the decoder uses it: NaN is -infinity,
+/// and a state that may lift off has the mixture above. Shared by the
+/// decoder, the posteriors and the streaming filter.
+double decoder_emission(double score, const DecoderNetwork& network, std::size_t s);
+
+/// Maximises sum_i e(i, s_i) - switch_cost * (number of changes) -
 /// initial_cost * [s_0 != initial] over the sequences whose changes are all
 /// allowed and whose runs all last at least min_duration samples (an input
 /// shorter than that is one run). Ties go to staying, then to the lower
-/// state index. Scores that are NaN count as -infinity. Returns one state
+/// state index; e is decoder_emission of the scores (NaN counts as
+/// -infinity). Returns one state
 /// index per sample; empty for no samples.
 std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
                                        const DecoderNetwork& network);

@@ -111,8 +111,13 @@ struct SegmentationSettings {
   /// sum wanders by sqrt(samples): a fixed penalty lets spurious runs in at
   /// high rates (docs/segmentation.md). nullopt: used as given.
   std::optional<double> switch_penalty_rate;
-  double outlier_scale = 3.0;       ///< spread of unexplained residuals in noise stds, > 1
-  double residual_cap = 25.0;       ///< cap on a row's squared normalised residual, > 0
+  double outlier_scale = 3.0;  ///< spread of unexplained residuals in noise stds, > 1
+  double residual_cap = 25.0;  ///< cap on a row's squared normalised residual, > 0
+  /// Log-prior cost per sample of a contact state's sample that has lost its
+  /// contact for a moment (a bounce) and scores like free, the run going on
+  /// (DecoderNetwork::lift_off_cost); likelihood method only. >= 0 and
+  /// finite; a large value (1e9) turns the lift-off off.
+  double lift_off_cost = 3.0;
   std::size_t max_iterations = 10;  ///< segmentation-estimation rounds, >= 1
 };
 
