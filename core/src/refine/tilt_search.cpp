@@ -110,6 +110,13 @@ class PairSearch {
     // The cells share the threads; each cell's own pipeline runs on one.
     one_thread_ = setup;
     one_thread_.estimation.threads = 1;
+    // A cell's segmentation tests the rigid model at that tilt: without the
+    // lift-off (docs/segmentation.md) a misfit ends a run rather than being
+    // carried through it, and that is what tells a wrong tilt from the right
+    // one. With it, a grasp tilt of (-0.72, -1.52) deg (seed 111 of
+    // scripts/tilt_search_accuracy.py) left no cell near the truth whose
+    // rigid refinement fits. The search's answer is segmented with it.
+    one_thread_.network.may_lift_off.clear();
   }
 
   std::optional<Scored> run(std::size_t first, const std::array<double, 4>& held,

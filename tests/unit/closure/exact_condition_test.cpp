@@ -54,22 +54,33 @@ std::vector<double> truth_of(const sim::SimResult& sim, std::initializer_list<co
 // The three conditions of the shipped plugins at every exact sample of the
 // phases labelled `label`; `worst` gets each one's largest |residual| and
 // `lowest` each one's most negative.
+// The shipped plugins' three conditions with a simulation's true parameters.
+struct TrueConditions {
+  explicit TrueConditions(const sim::SimResult& sim)
+      : p1(truth_of(sim, {"peg_radius", "peg_length", "surface_height"})),
+        p2(truth_of(sim, {"peg_radius", "surface_height", "hole_center_x", "hole_center_y",
+                          "hole_radius"})),
+        p3(truth_of(
+            sim, {"peg_radius", "peg_length", "hole_center_x", "hole_center_y", "hole_radius"})) {}
+  /// False when a plugin declines the pose.
+  bool at(const PoseMatrix& pose, Residuals& r) const {
+    return c1->exact_residual(pose.view(), p1, std::span<double>(&r.c1, 1)) &&
+           c2->exact_residual(pose.view(), p2, std::span<double>(&r.c2, 1)) &&
+           c3->exact_residual(pose.view(), p3, std::span<double>(&r.c3, 1));
+  }
+  std::shared_ptr<ContactModel> c1 = plugins().create_contact_model("c1_tangent");
+  std::shared_ptr<ContactModel> c2 = plugins().create_contact_model("c2_tangent");
+  std::shared_ptr<ContactModel> c3 = plugins().create_contact_model("c3_tangent");
+  std::vector<double> p1, p2, p3;
+};
+
 void conditions_over(const sim::SimResult& sim, const std::string& label, Residuals& worst,
                      Residuals& lowest) {
-  const auto c1 = plugins().create_contact_model("c1_tangent");
-  const auto c2 = plugins().create_contact_model("c2_tangent");
-  const auto c3 = plugins().create_contact_model("c3_tangent");
-  const std::vector<double> p1 = truth_of(sim, {"peg_radius", "peg_length", "surface_height"});
-  const std::vector<double> p2 = truth_of(
-      sim, {"peg_radius", "surface_height", "hole_center_x", "hole_center_y", "hole_radius"});
-  const std::vector<double> p3 =
-      truth_of(sim, {"peg_radius", "peg_length", "hole_center_x", "hole_center_y", "hole_radius"});
+  const TrueConditions conditions(sim);
   for (const auto& segment : phase_poses(sim.exact, sim, label))
     for (const PoseMatrix& pose : segment) {
       Residuals r;
-      ASSERT_TRUE(c1->exact_residual(pose.view(), p1, std::span<double>(&r.c1, 1)));
-      ASSERT_TRUE(c2->exact_residual(pose.view(), p2, std::span<double>(&r.c2, 1)));
-      ASSERT_TRUE(c3->exact_residual(pose.view(), p3, std::span<double>(&r.c3, 1)));
+      ASSERT_TRUE(conditions.at(pose, r));
       worst.c1 = std::max(worst.c1, std::abs(r.c1));
       worst.c2 = std::max(worst.c2, std::abs(r.c2));
       worst.c3 = std::max(worst.c3, std::abs(r.c3));
@@ -177,6 +188,67 @@ TEST(ExactCondition, TheTipRimOnTheHoleRimHoldsWhereItIsBuilt) {
   double r = 0.0;
   EXPECT_FALSE(c4->exact_residual(lifted.view(), truth, std::span<double>(&r, 1)));
   EXPECT_EQ(plugins().find("c4_exact")->exact_parameters.size(), 6u);
+}
+
+}  // namespace
+}  // namespace contactid::test
+
+namespace contactid::test {
+namespace {
+
+// What the poses can tell near a boundary: the contacts' exact conditions,
+// with the true parameters on the exact poses, in the first samples after
+// c1 -> c2 (c1's, the tip going below the surface) and after c23 -> free
+// (the larger of c2's and c3's, the peg leaving). Both motions start from
+// rest, so the condition that stops holding grows as the cube of the time:
+// micrometres after 0.1 s, below a residual's noise std (~0.1 mm at
+// 0.05 mm / 0.05 deg) for several samples. docs/accuracy.md ("What the poses
+// can tell at a boundary") quotes the figures printed.
+TEST(ExactCondition, AtABoundaryFromRestTheOldContactFailsByMicrometresOnly) {
+  sim::SimConfig c;
+  c.insertions = 3;
+  c.seed = 1;
+  const sim::SimResult sim = sim::simulate(c);
+  const std::vector<PoseMatrix> poses = to_matrices(sim.exact);
+  const TrueConditions conditions(sim);
+  auto residuals = [&](const PoseMatrix& pose) {
+    Residuals r;
+    EXPECT_TRUE(conditions.at(pose, r));
+    return r;
+  };
+  int c1_to_c2 = 0, c23_to_free = 0;
+  const auto& segments = sim.truth.segments;
+  for (std::size_t s = 0; s + 1 < segments.size(); ++s) {
+    const std::size_t first = segments[s + 1].first_index;
+    std::vector<double> um;  // |residual| at samples 0..8 of the new state, micrometres
+    if (segments[s].state == "c1" && segments[s + 1].state == "c2") {
+      for (std::size_t k = 0; k < 9; ++k)
+        um.push_back(1e6 * std::abs(residuals(poses[first + k]).c1));
+      ++c1_to_c2;
+    } else if (segments[s].state == "c23" && segments[s + 1].state == "free") {
+      for (std::size_t k = 0; k < 9; ++k) {
+        const Residuals r = residuals(poses[first + k]);
+        um.push_back(1e6 * std::max(std::abs(r.c2), std::abs(r.c3)));
+      }
+      ++c23_to_free;
+    } else {
+      continue;
+    }
+    std::printf("[ figures  ] %s -> %s at sample %zu, um after 0..8 samples:",
+                segments[s].state.c_str(), segments[s + 1].state.c_str(), first);
+    for (double v : um) std::printf(" %.1f", v);
+    std::printf("\n");
+    // c1 still holds to 10 um 0.1 s into c2 (5 samples at 50 Hz: half the
+    // least noise simulated here, 0.02 mm); c2 and c3 to 35 um 0.06 s after
+    // the peg left. Then the failure grows.
+    if (segments[s].state == "c1")
+      EXPECT_LT(um[5], 10.0) << first;
+    else
+      EXPECT_LT(um[3], 35.0) << first;
+    EXPECT_GT(um[8], 2.0 * um[5]) << first;
+  }
+  EXPECT_EQ(c1_to_c2, 3);
+  EXPECT_EQ(c23_to_free, 3);
 }
 
 }  // namespace

@@ -183,6 +183,31 @@ TEST(TiltSearch, FindsAGraspTiltOfTwoDegreesAndTheRefinementRecoversEverything) 
   expect_within_3_std(r, s, {"grasp_tilt_x", "grasp_tilt_y"});
 }
 
+TEST(TiltSearch, CellsAreSegmentedWithoutTheLiftOff) {
+  // Grasp (-0.723, -1.522) deg, seed 111 (scripts/tilt_search_accuracy.py):
+  // with the decoder's lift-off in the cells' segmentations, no cell near
+  // this tilt gave a rigid model that fits, and the search took one 3.4 deg
+  // off whose segmentation determines nothing (contactid-estimate on that
+  // log, and this test, tried). The cells are segmented without it, the
+  // answer with it.
+  if (kSanitizedBuild) GTEST_SKIP() << "65 pipeline runs; the hole's search covers the code";
+  const sim::SimResult s = tilted(-0.7233628970052157, -1.5220286588280303, 0.0, 0.0, 111);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task(false, true);
+  const SegmentationSetup setup = setup_for(task);
+  ASSERT_FALSE(setup.network.may_lift_off.empty());  // the shipped task has it on
+  RefinementOptions options = refinement_options(task);
+  TiltSearchOptions g = grid(3.0, 1.0);
+  g.environment = false;
+  g.grasp = true;
+  const TiltSearchResult search = search_tilt(setup, poses, options, g);
+  ASSERT_TRUE(search.found) << search.note;
+  EXPECT_GE(contact_agreement(search, s), 0.97);
+  EXPECT_LE(std::abs(search.angles[0] - truth(s, "grasp_tilt_x")), 0.25 * sim::kDeg);
+  EXPECT_LE(std::abs(search.angles[1] - truth(s, "grasp_tilt_y")), 0.25 * sim::kDeg);
+  EXPECT_TRUE(search.outcome.estimate.circle);
+}
+
 TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
   // Grasp (-1.12, 1.29) deg and hole (2.13, 0.33) deg (scripts/tilt_search_accuracy.py,
   // seed 118): the grasp's grid, scored with the environment upright, takes a cell
