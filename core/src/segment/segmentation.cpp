@@ -235,11 +235,11 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
         windows[k][state.name] = std::move(sc.windows);
       }
       const std::vector<std::size_t> path = decode_states(scores, setup.network);
+      round_scores[k] = std::move(scores);
       // The path's own scores, a lifted-off sample at its full misfit: the
       // lift-off decides where runs start and end, but a segmentation (or a
       // tilt, tilt_search.cpp) is not made likelier by the samples it does
       // not explain.
-      round_scores[k] = std::move(scores);
       for (std::size_t i = 0; i < path.size(); ++i) {
         labels[k].push_back(setup.network.states[path[i]]);
         it.log_likelihood +=

@@ -196,10 +196,6 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
         out.lift_off_cost = *v;
-    } else if (e.key == "lift_off_cost") {
-      if (auto v = read_ranged(
-              ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
-        out.lift_off_cost = *v;
     } else if (e.key == "max_iterations") {
       if (auto n = read_count(ctx, e, 1, "must be at least 1")) out.max_iterations = *n;
     } else if (e.key == "window") {
