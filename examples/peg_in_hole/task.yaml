@@ -43,6 +43,7 @@ segmentation:                   # which state each sample is in (docs/segmentati
   outlier_scale: 3.0            # spread of residuals no contact explains, in noise stds
   residual_cap: 25.0            # cap on a row's squared normalised residual (outliers)
   lift_off_cost: 3.0            # cost per sample of a contact lost for a moment (a bounce); 1e9: off
+  boundaries: posterior_median  # posterior_median | most_likely: where a change of state goes
   max_iterations: 10            # segmentation-estimation rounds
   r2_threshold: 0.99            # paper method: R^2 acceptance (paper: 0.99)
   condition_limit: 1.0e4        # paper method: column-scaled condition number limit

@@ -76,6 +76,7 @@ json segmentation_json(const SegmentationOutcome& outcome, SegmentationMethod me
                           {"log_likelihood", json_number(it.log_likelihood)},
                           {"fixed", it.fixed}});
   json seg = {{"method", std::string(to_string(method))},
+              {"boundaries", std::string(to_string(outcome.boundaries))},
               {"noise",
                {{"position_std", outcome.noise.position_std},
                 {"orientation_std", outcome.noise.orientation_std},

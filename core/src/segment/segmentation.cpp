@@ -6,6 +6,7 @@
 
 #include "contactid/errors.hpp"
 #include "contactid/parallel/parallel_for.hpp"
+#include "contactid/segment/boundary_placement.hpp"
 #include "contactid/solve/solve.hpp"
 #include "contactid/task/sample_durations.hpp"
 
@@ -188,6 +189,7 @@ SegmentationSetup segmentation_setup(const TaskConfig& task, std::vector<StateMo
   setup.scores.condition_limit = s.condition_limit;
   setup.scores.estimator = s.estimator;
   setup.method = s.method;
+  setup.boundaries = s.boundaries;
   setup.max_iterations = s.max_iterations;
   if (task.noise) setup.noise = PoseNoise{task.noise->position_std, task.noise->orientation_std, 0};
   setup.estimation = std::move(estimation);
@@ -198,6 +200,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
                                          const std::vector<std::vector<PoseMatrix>>& poses) {
   SegmentationOutcome out;
   const bool paper = setup.method == SegmentationMethod::paper;
+  out.boundaries = paper ? BoundaryRule::most_likely : setup.boundaries;
   if (!paper) out.noise = noise_for(setup, poses, out.noise_estimated);
   const std::size_t S = setup.states.size();
   EstimationOptions inner = setup.estimation;
@@ -207,12 +210,14 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   if (!paper) fixed = initial_globals(setup, poses, out.noise);
   std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
   std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
+  std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices
   double best_likelihood = -std::numeric_limits<double>::infinity();
   const std::size_t rounds = paper ? 1 : std::max<std::size_t>(setup.max_iterations, 1);
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<std::vector<std::string>> labels(poses.size());
     std::vector<std::map<std::string, WindowDiagnostics>> windows(poses.size());
     std::vector<Eigen::MatrixXd> round_scores(poses.size());
+    std::vector<std::vector<std::size_t>> round_paths(poses.size());
     SegmentationIteration it;
     // Every input's and state's scores are independent of the others'.
     std::vector<StateScores> scored(poses.size() * S);
@@ -234,7 +239,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
             Eigen::Map<const Eigen::VectorXd>(sc.score.data(), n);
         windows[k][state.name] = std::move(sc.windows);
       }
-      const std::vector<std::size_t> path = decode_states(scores, setup.network);
+      const std::vector<std::size_t>& path = round_paths[k] = decode_states(scores, setup.network);
       round_scores[k] = std::move(scores);
       // The path's own scores, a lifted-off sample at its full misfit: the
       // lift-off decides where runs start and end, but a segmentation (or a
@@ -262,6 +267,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
       out.states = labels;
       out.windows = std::move(windows);
       chosen_scores = std::move(round_scores);
+      chosen_paths = std::move(round_paths);
     }
     if (fixed_point) {
       out.converged = true;
@@ -284,8 +290,17 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   }
   out.converged = out.converged || paper;
   out.posterior_states = setup.network.states;
-  for (const auto& scores : chosen_scores)
-    out.posteriors.push_back(state_posteriors(scores, setup.network));
+  for (std::size_t k = 0; k < chosen_scores.size(); ++k) {
+    out.posteriors.push_back(state_posteriors(chosen_scores[k], setup.network));
+    // The loop itself runs on the likeliest sequences: moving the changes in
+    // every round let the loop cycle where it had settled (1% clearance, seed
+    // 116 of scripts/automatic_accuracy.py), so only the answer's move.
+    if (out.boundaries == BoundaryRule::posterior_median)
+      for (std::size_t i = 0;
+           const std::size_t s : posterior_median_boundaries(chosen_paths[k], chosen_scores[k],
+                                                             out.posteriors[k], setup.network))
+        out.states[k][i++] = setup.network.states[s];
+  }
   for (std::size_t k = 0; k < out.states.size(); ++k) {
     auto r = runs(k, poses[k], out.states[k]);
     out.segments.insert(out.segments.end(), r.begin(), r.end());

@@ -64,6 +64,10 @@ std::string_view to_string(SegmentationMethod method) {
   return method == SegmentationMethod::paper ? "paper" : "likelihood";
 }
 
+std::string_view to_string(BoundaryRule rule) {
+  return rule == BoundaryRule::most_likely ? "most_likely" : "posterior_median";
+}
+
 std::size_t TaskConfig::line_of(std::string_view key_path) const {
   const auto it = lines.find(key_path);
   return it == lines.end() ? 0 : it->second;

@@ -16,6 +16,8 @@ const std::vector<std::string> kFitMethods = {"ls", "tls", "iv"};
 const std::vector<std::string> kSegmentationMethods = {"likelihood", "paper"};
 // Same order as the enumerators, so an index converts directly.
 const std::vector<std::string> kAlignments = {"centered", "trailing", "leading"};
+// Same order as the enumerators, so an index converts directly.
+const std::vector<std::string> kBoundaryRules = {"posterior_median", "most_likely"};
 
 std::optional<std::size_t> read_count(Context& ctx, const Entry& e, long long minimum,
                                       const std::string& rule) {
@@ -168,6 +170,7 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
                                                 "outlier_scale",
                                                 "residual_cap",
                                                 "lift_off_cost",
+                                                "boundaries",
                                                 "max_iterations"};
   std::map<std::string, std::size_t> line_of;
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
@@ -196,6 +199,9 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
         out.lift_off_cost = *v;
+    } else if (e.key == "boundaries") {
+      if (auto i = read_choice(ctx, e.value, e.line, e.path, kBoundaryRules))
+        out.boundaries = static_cast<BoundaryRule>(*i);
     } else if (e.key == "max_iterations") {
       if (auto n = read_count(ctx, e, 1, "must be at least 1")) out.max_iterations = *n;
     } else if (e.key == "window") {

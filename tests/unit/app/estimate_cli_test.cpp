@@ -208,6 +208,7 @@ TEST(EstimateCli, AutomaticSegmentationOfTheExampleAgreesWithItsLabels) {
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["run"]["segmentation"], "automatic");
   EXPECT_EQ(j["segmentation"]["method"], "likelihood");
+  EXPECT_EQ(j["segmentation"]["boundaries"], "posterior_median");
   EXPECT_TRUE(j["segmentation"]["converged"].get<bool>());
   EXPECT_GE(j["agreement"]["per_sample_in_contact"].get<double>(), 0.97);
   EXPECT_EQ(j["agreement"]["boundaries"].size(), 12u);  // three insertions, four changes each

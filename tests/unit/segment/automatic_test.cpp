@@ -146,6 +146,28 @@ TEST(Automatic, WindowInSecondsServesAnotherRate) {
   EXPECT_LE(worst_z(r.outcome.estimate, sim), 3.0);
 }
 
+// c1 -> c2 begins from rest: for several samples c1 still fits to within
+// micrometres, and the likeliest sequence (most_likely) put the change 11
+// samples late on this seed; the posteriors' median, 3 (docs/segmentation.md,
+// "Where a change goes"). The states and their order stay.
+TEST(Automatic, AChangeBothStatesFitGoesToThePosteriorMedian) {
+  const auto sim = sim::simulate(noisy(138));
+  TaskConfig viterbi = example_task();
+  viterbi.segmentation.boundaries = BoundaryRule::most_likely;
+  const AutoRun median = run({sim}), likeliest = run({sim}, viterbi);
+  EXPECT_EQ(median.outcome.boundaries, BoundaryRule::posterior_median);
+  EXPECT_EQ(likeliest.outcome.boundaries, BoundaryRule::most_likely);
+  ASSERT_TRUE(median.agreement.worst_offset() && likeliest.agreement.worst_offset());
+  EXPECT_GT(*likeliest.agreement.worst_offset(), 5);
+  EXPECT_LE(*median.agreement.worst_offset(), 5);
+  const auto order = [](const SegmentationOutcome& o) {
+    std::vector<std::string> states;
+    for (const Segment& g : o.segments) states.push_back(g.state);
+    return states;
+  };
+  EXPECT_EQ(order(median.outcome), order(likeliest.outcome));
+}
+
 TEST(Automatic, ExactDataRecoverTheGeometry) {
   sim::SimConfig c;
   c.insertions = 3;

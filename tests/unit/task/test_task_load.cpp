@@ -110,6 +110,7 @@ TEST(TaskLoad, DefaultsApplyWhenSettingsAreOmitted) {
   EXPECT_EQ(c.segmentation.condition_limit, s.condition_limit);
   EXPECT_EQ(c.segmentation.estimator, s.estimator);
   EXPECT_EQ(c.segmentation.min_segment_samples, s.min_segment_samples);
+  EXPECT_EQ(c.segmentation.boundaries, BoundaryRule::posterior_median);
   EXPECT_EQ(c.estimation.estimator, FitMethod::iv);
   EXPECT_EQ(c.estimation.rank_tolerance, 1.0e-9);
   EXPECT_EQ(c.estimation.max_std, 1.0);
@@ -121,11 +122,13 @@ TEST(TaskLoad, PartialSettingsKeepTheOtherDefaults) {
   std::string text = example_text();
   text = text.substr(0, text.find("segmentation:")) +
          "segmentation:\n  window: 50\n  alignment: trailing\n  estimator: ls\n"
+         "  boundaries: most_likely\n"
          "estimation:\n  estimator: tls\n  circle_fit:\n";
   const TaskConfig c = parse_task_config(text, "partial.yaml");
   EXPECT_EQ(c.segmentation.window, 50u);
   EXPECT_EQ(c.segmentation.alignment, WindowAlignment::trailing);
   EXPECT_EQ(c.segmentation.estimator, FitMethod::ls);
+  EXPECT_EQ(c.segmentation.boundaries, BoundaryRule::most_likely);
   EXPECT_EQ(c.segmentation.r2_threshold, 0.99);
   EXPECT_EQ(c.segmentation.min_segment_samples, 10u);
   EXPECT_EQ(c.estimation.estimator, FitMethod::tls);

@@ -74,6 +74,9 @@ INSTANTIATE_TEST_SUITE_P(
                  "segmentation.lift_off_cost: must be at least 0 (got -1)"},
         BadValue{"lift_off_cost: 3.0", "lift_off_cost: .inf",
                  "segmentation.lift_off_cost: expected a finite number, got '.inf'"},
+        BadValue{"boundaries: posterior_median", "boundaries: viterbi",
+                 "segmentation.boundaries: expected one of posterior_median, most_likely, got "
+                 "'viterbi'"},
         BadValue{"max_iterations: 10", "max_iterations: 0",
                  "segmentation.max_iterations: must be at least 1 (got 0)"},
         BadValue{"# noise:", "noise: {position_std: 0.0001}", "noise: missing 'orientation_std'"},

@@ -29,6 +29,10 @@ struct SegmentationSetup {
   DecoderNetwork network;          ///< the same states, in the same order
   ScoreSettings scores;
   SegmentationMethod method = SegmentationMethod::likelihood;
+  /// Likelihood method: where the answer's changes of state go
+  /// (boundary_placement.hpp), after the loop, which itself runs on the
+  /// likeliest sequences; the paper method keeps the likeliest sequence's.
+  BoundaryRule boundaries = BoundaryRule::posterior_median;
   std::size_t max_iterations = 10;
   std::optional<PoseNoise> noise;  ///< configured; estimated from the data when absent
   EstimationOptions estimation;    ///< for the estimates inside the loop and the final one;
@@ -63,6 +67,10 @@ struct SegmentationOutcome {
   /// without convergence. When converged, `states` is the fixed point.
   bool cycled = false;
   std::size_t chosen_iteration = 0;  ///< the iteration `states` comes from
+  /// How the changes of `states` were placed: with posterior_median they are
+  /// the chosen iteration's decoded changes moved to the posteriors' median
+  /// (its log_likelihood is still that of the decoded sequence).
+  BoundaryRule boundaries = BoundaryRule::most_likely;
   PoseNoise noise;
   bool noise_estimated = false;
   EstimationResult estimate;  ///< two-pass estimate on the final segmentation

@@ -45,9 +45,15 @@ enum class WindowAlignment { centered, trailing, leading };
 /// acceptance test of Debus, Dupont & Howe, section 3.3.
 enum class SegmentationMethod { likelihood, paper };
 
+/// Where the likelihood method puts a change of state: posterior_median
+/// moves each change of the likeliest sequence to the median of the
+/// posteriors (segment/boundary_placement.hpp); most_likely leaves it.
+enum class BoundaryRule { posterior_median, most_likely };
+
 std::string_view to_string(FitMethod method);
 std::string_view to_string(WindowAlignment alignment);
 std::string_view to_string(SegmentationMethod method);
+std::string_view to_string(BoundaryRule rule);
 
 /// One global property, e.g. peg_radius. Bounds are plausibility limits.
 struct ParameterSpec {
@@ -118,6 +124,8 @@ struct SegmentationSettings {
   /// (DecoderNetwork::lift_off_cost); likelihood method only. >= 0 and
   /// finite; a large value (1e9) turns the lift-off off.
   double lift_off_cost = 3.0;
+  /// Likelihood method: where a change of state goes (`boundaries`).
+  BoundaryRule boundaries = BoundaryRule::posterior_median;
   std::size_t max_iterations = 10;  ///< segmentation-estimation rounds, >= 1
 };
 
