@@ -142,6 +142,14 @@ def report(name, runs, labels):
         print(f"  seeds with a boundary beyond +-5 samples: {late}; with contact agreement "
               f"< 97%: {low}")
     print(f"  seeds with a refined parameter beyond 3 std: {off}")
+    # Which seeds, so that a miss can be rerun and looked at (--out keeps its files).
+    misses = {"late": [r["seed"] for r in ok
+                       if any(o is None or abs(o) > 5 for _, o in r["boundaries"])],
+              "beyond 3 std": [r["seed"] for r in ok
+                               if max(abs(row[0]) for row in r["refined"].values()) > 3]}
+    for what, seeds in misses.items():
+        if seeds:
+            print(f"    {what}: seeds " + " ".join(map(str, seeds)))
     kinds = {}
     for r in ok:
         for kind, offset in r["boundaries"]:

@@ -30,6 +30,7 @@ nlohmann::json tilt_search_json(const TiltSearchResult& search) {
                       {"note", search.note},
                       {"alternations", search.alternations},
                       {"polish_rounds", search.polish_rounds},
+                      {"polished_without_lift_off", search.polished_without_lift_off},
                       {"cells", cells}};
   if (search.found) {
     for (std::size_t k = 0; k < search.angles.size(); ++k) j[kAngleNames[k]] = search.angles[k];
@@ -48,9 +49,9 @@ void print_tilt_search(std::ostream& out, const TiltSearchResult& search) {
         << (search.alternations > 0
                 ? std::to_string(search.alternations) + " round(s) of searching each again, "
                 : std::string())
-        << search.polish_rounds
-        << " round(s) of refining and segmenting again; the two-pass estimates and rim points "
-           "below are in the tilted axes\n";
+        << search.polish_rounds << " round(s) of refining and segmenting again"
+        << (search.polished_without_lift_off ? " (segmented without the lift-off)" : "")
+        << "; the two-pass estimates and rim points below are in the tilted axes\n";
   else
     out << "nothing found (" << search.note << "); the rigid pipeline's start is used\n";
 }

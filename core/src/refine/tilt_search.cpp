@@ -115,9 +115,14 @@ class PairSearch {
     // carried through it, and that is what tells a wrong tilt from the right
     // one. With it, a grasp tilt of (-0.72, -1.52) deg (seed 111 of
     // scripts/tilt_search_accuracy.py) left no cell near the truth whose
-    // rigid refinement fits. The search's answer is segmented with it.
+    // rigid refinement fits. The polish runs both with it and without.
     one_thread_.network.may_lift_off.clear();
+    without_lift_off_ = setup;
+    without_lift_off_.network.may_lift_off.clear();
   }
+
+  /// The setup, on every thread, with the decoder's lift-off off.
+  const SegmentationSetup& without_lift_off() const { return without_lift_off_; }
 
   std::optional<Scored> run(std::size_t first, const std::array<double, 4>& held,
                             const TiltSearchOptions& options) {
@@ -172,6 +177,7 @@ class PairSearch {
 
   const SegmentationSetup& setup_;
   SegmentationSetup one_thread_;
+  SegmentationSetup without_lift_off_;
   const std::vector<std::vector<PoseMatrix>>& poses_;
   const RefinementOptions& rigid_;
   const Eigen::Vector3d about_;
@@ -185,43 +191,92 @@ constexpr int kMaxAlternations = 2;
 // Rounds of refining the tilts and segmenting again at the refined ones.
 constexpr int kMaxPolishRounds = 3;
 
-// The grid's cell is only near the tilts, and with both tilts searched one
-// after the other it can be far (the grasp's grid is scored with the
-// environment upright): the tilted refinement from it, and the segmentation again
-// at the angles it finds, until the segmentation stops changing.
-void polish(const SegmentationSetup& setup, const std::vector<std::vector<PoseMatrix>>& poses,
-            const RefinementOptions& refinement, const TiltSearchOptions& options,
-            TiltSearchResult& result) {
+// The refinement with the tilts the search is for, from the angles reached.
+RefinementOptions tilted_options(const RefinementOptions& refinement,
+                                 const TiltSearchOptions& options,
+                                 const std::array<double, 4>& angles) {
   RefinementOptions tilted = refinement;
   tilted.environment_tilt = options.environment;
   tilted.grasp_tilt = options.grasp;
+  tilted.initial_tilt = angles;
+  return tilted;
+}
+
+// Where a polish ended: the angles, the pivot, the segmentation there, and
+// (judge) how the tilted refinement fares from there: which polish to take.
+struct Polished {
+  std::array<double, 4> angles{};
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  SegmentationOutcome outcome;
+  int rounds = 0;
+  bool fits = false;
+  double misfit = std::numeric_limits<double>::infinity();
+};
+
+// The grid's cell is only near the tilts, and with both tilts searched one
+// after the other it can be far (the grasp's grid is scored with the
+// environment upright): the tilted refinement from it, and the segmentation again
+// at the angles it finds (by `segmentation`), until the segmentation stops changing.
+Polished polish(const SegmentationSetup& segmentation,
+                const std::vector<std::vector<PoseMatrix>>& poses,
+                const RefinementOptions& refinement, const TiltSearchOptions& options,
+                const std::array<double, 4>& angles, const Eigen::Vector3d& pivot) {
+  Polished p;
+  p.angles = angles;
+  p.pivot = pivot;
+  p.outcome = segment_and_estimate(segmentation, untilted_poses(poses, angles, pivot));
   for (int round = 1; round <= kMaxPolishRounds; ++round) {
-    tilted.initial_tilt = result.angles;
     RefinementResult r;
     try {
-      r = refine(setup.states, poses, result.outcome.estimate, result.outcome.noise, tilted);
+      r = refine(segmentation.states, poses, p.outcome.estimate, p.outcome.noise,
+                 tilted_options(refinement, options, p.angles));
     } catch (const std::invalid_argument&) {
-      return;
+      return p;
     }
     // A refinement that does not fit has not found the tilts: the start stays.
-    if (!r.identifiable || !r.converged || !r.fits) return;
-    std::array<double, 4> angles = result.angles;
+    if (!r.identifiable || !r.converged || !r.fits) return p;
     for (std::size_t k = 0; k < refinement::kTiltAngles; ++k)
       if (const auto it = r.parameters.find(refinement::kTiltNames[k]); it != r.parameters.end())
-        angles[k] = it->second.value;
-    Eigen::Vector3d pivot = result.pivot;
+        p.angles[k] = it->second.value;
     if (options.environment)
       for (std::size_t a = 0; a < 3; ++a)
         if (const auto it = r.parameters.find(refinement.tilt_pivot[a]); it != r.parameters.end())
-          pivot(static_cast<Eigen::Index>(a)) = it->second.value;
-    SegmentationOutcome again = segment_and_estimate(setup, untilted_poses(poses, angles, pivot));
-    const bool same = again.states == result.outcome.states;
-    result.angles = angles;
-    result.pivot = pivot;
-    result.outcome = std::move(again);
-    result.polish_rounds = round;
-    if (same) return;
+          p.pivot(static_cast<Eigen::Index>(a)) = it->second.value;
+    SegmentationOutcome again =
+        segment_and_estimate(segmentation, untilted_poses(poses, p.angles, p.pivot));
+    const bool same = again.states == p.outcome.states;
+    p.outcome = std::move(again);
+    p.rounds = round;
+    if (same) break;
   }
+  return p;
+}
+
+// The tilted refinement from a polish's answer, segmented as configured: what
+// the refinement proper will do from it.
+void judge(const SegmentationSetup& setup, const std::vector<std::vector<PoseMatrix>>& poses,
+           const RefinementOptions& refinement, const TiltSearchOptions& options, Polished& p) {
+  try {
+    const RefinementResult r = refine(setup.states, poses, p.outcome.estimate, p.outcome.noise,
+                                      tilted_options(refinement, options, p.angles));
+    p.fits = r.identifiable && r.converged && r.fits;
+    p.misfit = r.dof > 0 ? r.chi2 / r.dof : std::numeric_limits<double>::infinity();
+  } catch (const std::invalid_argument&) {
+    p.fits = false;
+  }
+}
+
+// A polish from which the tilted refinement fits beats one from which it does
+// not, then the strictly smaller chi2/dof.
+bool better(const Polished& a, const Polished& b) {
+  if (a.fits != b.fits) return a.fits;
+  return a.misfit < b.misfit;
+}
+
+bool has_lift_off(const DecoderNetwork& network) {
+  for (const bool may : network.may_lift_off)
+    if (may) return true;
+  return false;
 }
 
 }  // namespace
@@ -306,10 +361,39 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
     }
     result.pivot = about + refinement::tilt_rotation(angles[2], angles[3]) * (*seen - about);
   }
-  result.angles = angles;
-  result.outcome = segment_and_estimate(setup, untilted_poses(poses, angles, result.pivot));
+  // The polish is run twice when the decoder has the lift-off: from a cell
+  // degrees off, a segmentation with it carries the misfits through its runs
+  // (both-tilt seed 124 of scripts/tilt_search_accuracy.py: no tilted
+  // refinement fits from its cell), one without ends a run at each (seed 119,
+  // with the changes where the likeliest sequence puts them: from a cell 4
+  // deg off, only the segmentation with it led the refinement to the tilts).
+  // Each answer is segmented as configured and judged by the tilted
+  // refinement from there, which is what the refinement proper will run (a
+  // polish's own last refinement ran on its own segmentation, for the one
+  // without the lift-off not the one reported); the one from which it fits,
+  // with the smaller chi2/dof, is taken, the configured one on a tie.
+  Polished polished = polish(setup, poses, refinement, options, angles, result.pivot);
+  if (has_lift_off(setup.network)) {
+    judge(setup, poses, refinement, options, polished);
+    std::optional<Polished> other;
+    try {
+      other = polish(search.without_lift_off(), poses, refinement, options, angles, result.pivot);
+      other->outcome =
+          segment_and_estimate(setup, untilted_poses(poses, other->angles, other->pivot));
+      judge(setup, poses, refinement, options, *other);
+    } catch (const Error&) {
+      other.reset();  // only an alternative: the configured segmentation's polish stands
+    }
+    if (other && better(*other, polished)) {
+      polished = std::move(*other);
+      result.polished_without_lift_off = true;
+    }
+  }
+  result.angles = polished.angles;
+  result.pivot = polished.pivot;
+  result.outcome = std::move(polished.outcome);
+  result.polish_rounds = polished.rounds;
   result.found = true;
-  polish(setup, poses, refinement, options, result);
   return result;
 }
 

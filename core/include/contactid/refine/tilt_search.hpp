@@ -68,9 +68,15 @@ struct TiltSearchResult {
   int alternations = 0;
   /// After the grid: how many times the tilts were refined from the start
   /// and the poses segmented again at the refined angles (until the
-  /// segmentation stopped changing, at most 3). `angles`, `pivot` and
-  /// `outcome` are the last round's.
+  /// segmentation stopped changing, at most 3). `angles` and `pivot`
+  /// are the last round's of the polish taken.
   int polish_rounds = 0;
+  /// The polish is run with the decoder's lift-off as configured and, when
+  /// that has one, without; each answer is segmented as configured and the
+  /// one from which the tilted refinement fits, with the smaller chi2/dof,
+  /// is taken. True when that is the one without. `outcome` is segmented as
+  /// configured either way.
+  bool polished_without_lift_off = false;
 };
 
 /// The poses the rigid contact models see with the tilts undone:
