@@ -131,6 +131,15 @@ def main(folder):
         rss = max(b["peak_rss_MB"] for b in stream)
         print(f"  streaming latency p99 <= 20 us: {p99:,.0f} us (worst of "
               f"{len(stream)} runs) -> {verdict(p99 <= 20)}")
+        floor = next((runs[n] for n in runs if n.startswith("BM_TimingFloor")), None)
+        if floor:
+            # The tail any fixed computation of that length has on this machine
+            # (interrupts, the hypervisor): the stream's own share is the rest.
+            print(f"    this machine's floor, a fixed {floor['median_us']:.1f} us computation timed "
+                  f"alike: p99 {floor['p99_us']:.1f} us, {floor['p99_us'] - floor['median_us']:.1f} "
+                  f"us over its median; the stream: "
+                  + ", ".join(f"{b['p99_us'] - b['median_us']:.1f} us over its median "
+                              f"{b['median_us']:.1f}" for b in stream))
         print(f"  streaming peak RSS < 50 MB: {rss:.0f} MB (this process, over "
               f"{min(b['samples'] for b in stream):,.0f} samples) -> {verdict(rss < 50)}")
     else:

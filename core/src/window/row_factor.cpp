@@ -49,7 +49,8 @@ void RowFactor::rotate_in(double* row, Eigen::Index first) {
     double* t = &triangle_(j, 0);
     const double d = t[j];
     const double rho = std::sqrt(d * d + r * r);
-    const double c = d / rho, s = r / rho;
+    const double inverse = 1.0 / rho;  // one division on the serial path, not two
+    const double c = d * inverse, s = r * inverse;
     t[j] = rho;
     for (Eigen::Index l = j + 1; l < n; ++l) {
       const double tl = t[l], rl = row[l];

@@ -1,20 +1,53 @@
 #include "contactid/window/sliding_window.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace contactid::window {
+
+void SlidingWindowQR::BlockRows::clear() {
+  values.clear();
+  kinds.clear();
+  sample_begin.clear();
+}
 
 SlidingWindowQR::SlidingWindowQR(Eigen::Index unknowns, std::size_t window, bool track_kinds)
     : unknowns_(unknowns),
       window_(window),
       track_kinds_(track_kinds),
-      front_(window, RowFactor(unknowns)),
-      back_(unknowns),
+      block_size_(std::max<std::size_t>(1, window / 2)),
+      prefix_(unknowns),
+      ext_(unknowns),
       merged_(unknowns) {
   if (window == 0) throw std::invalid_argument("SlidingWindowQR: a window of 0 samples");
-  back_row_begin_.reserve(window);
-  back_kinds_.reserve(window * 4);
-  back_rows_.reserve(window * 4 * static_cast<std::size_t>(unknowns + 1));
+  for (std::size_t p = 0; p < 2; ++p) {
+    suffixes_[p].assign(block_size_, RowFactor(unknowns));
+    rows_[p].sample_begin.reserve(block_size_);
+    rows_[p].kinds.reserve(block_size_ * 4);
+    rows_[p].values.reserve(block_size_ * 4 * static_cast<std::size_t>(unknowns + 1));
+  }
+}
+
+void SlidingWindowQR::start_block(std::size_t block) {
+  if (block > 0) ext_ = prefix_;  // the block that just ended, whole
+  prefix_.clear();
+  rows_[block % 2].clear();  // block - 2's: its suffixes were built during block - 1
+}
+
+void SlidingWindowQR::build_suffix(std::size_t block, std::size_t sample) {
+  const BlockRows& rows = rows_[block % 2];
+  std::vector<RowFactor>& suffix = suffixes_[block % 2];
+  RowFactor& f = suffix[sample];
+  if (sample + 1 == block_size_)
+    f.clear();
+  else
+    f = suffix[sample + 1];
+  const auto n = static_cast<std::size_t>(unknowns_ + 1);
+  const std::size_t end =
+      sample + 1 < block_size_ ? rows.sample_begin[sample + 1] : rows.kinds.size();
+  for (std::size_t r = rows.sample_begin[sample]; r < end; ++r)
+    f.add_row(std::span<const double>(rows.values.data() + r * n, n), rows.kinds[r]);
+  rows_rotated_ += end - rows.sample_begin[sample];
 }
 
 void SlidingWindowQR::push(const Eigen::Ref<const Eigen::MatrixXd>& A,
@@ -22,66 +55,43 @@ void SlidingWindowQR::push(const Eigen::Ref<const Eigen::MatrixXd>& A,
   if (A.cols() != unknowns_ || A.rows() != b.size() ||
       (track_kinds_ && kinds.size() != static_cast<std::size_t>(b.size())))
     throw std::invalid_argument("SlidingWindowQR::push: rows of A, b and kinds do not match");
-  if (full()) drop_oldest();
+  const std::size_t block = pushed_ / block_size_, at = pushed_ % block_size_;
+  if (at == 0) start_block(block);
+  rows_rotated_ = 0;
+  BlockRows& rows = rows_[block % 2];
   const auto n = static_cast<std::size_t>(unknowns_ + 1);
-  back_row_begin_.push_back(back_kinds_.size());
+  rows.sample_begin.push_back(rows.kinds.size());
   for (Eigen::Index i = 0; i < A.rows(); ++i) {
-    const std::size_t at = back_rows_.size();
-    back_rows_.resize(at + n);
+    const std::size_t first = rows.values.size();
+    rows.values.resize(first + n);
     for (Eigen::Index j = 0; j < unknowns_; ++j)
-      back_rows_[at + static_cast<std::size_t>(j)] = A(i, j);
-    back_rows_[at + n - 1] = b(i);
+      rows.values[first + static_cast<std::size_t>(j)] = A(i, j);
+    rows.values[first + n - 1] = b(i);
     const int kind = track_kinds_ ? kinds[static_cast<std::size_t>(i)] : -1;
-    back_kinds_.push_back(kind);
-    back_.add_row(std::span<const double>(back_rows_.data() + at, n), kind);
+    rows.kinds.push_back(kind);
+    const std::span<const double> row(rows.values.data() + first, n);
+    prefix_.add_row(row, kind);
+    if (block > 0) ext_.add_row(row, kind);
   }
-}
-
-void SlidingWindowQR::drop_oldest() {
-  if (front_size() == 0) flip();
-  ++front_begin_;
-}
-
-void SlidingWindowQR::flip() {
-  const std::size_t count = back_samples();
-  const auto n = static_cast<std::size_t>(unknowns_ + 1);
-  // Newest first: front_[i] = sample i's rows merged into front_[i + 1].
-  for (std::size_t s = count; s-- > 0;) {
-    RowFactor& f = front_[s];
-    if (s + 1 == count)
-      f.clear();
-    else
-      f = front_[s + 1];
-    const std::size_t end = s + 1 < count ? back_row_begin_[s + 1] : back_kinds_.size();
-    for (std::size_t r = back_row_begin_[s]; r < end; ++r)
-      f.add_row(std::span<const double>(back_rows_.data() + r * n, n), back_kinds_[r]);
-  }
-  front_begin_ = 0;
-  front_end_ = count;
-  back_rows_.clear();
-  back_kinds_.clear();
-  back_row_begin_.clear();
-  back_.clear();
+  rows_rotated_ += static_cast<std::size_t>(A.rows()) * (block > 0 ? 2 : 1);
+  // Newest first, one per push: block - 1's last suffix at this block's
+  // first push, its whole factor at the last.
+  if (block > 0) build_suffix(block - 1, block_size_ - 1 - at);
+  ++pushed_;
 }
 
 const RowFactor& SlidingWindowQR::current() {
-  if (back_samples() == 0) {
-    if (front_size() == 0) {
-      merged_.clear();
-      return merged_;
-    }
-    return front_[front_begin_];
+  if (pushed_ == 0) {
+    merged_.clear();
+    return merged_;
   }
-  if (front_size() == 0) return back_;
-  merged_ = front_[front_begin_];
-  // Few back rows: rotating them in is cheaper than merging the back triangle.
-  const auto n = static_cast<std::size_t>(unknowns_ + 1);
-  if (back_kinds_.size() < n) {
-    for (std::size_t r = 0; r < back_kinds_.size(); ++r)
-      merged_.add_row(std::span<const double>(back_rows_.data() + r * n, n), back_kinds_[r]);
-  } else {
-    merged_.merge(back_);
-  }
+  const std::size_t newest = pushed_ - 1, oldest = pushed_ - samples();
+  const std::size_t block = newest / block_size_;
+  if (oldest >= block * block_size_) return prefix_;     // a window of 1 sample
+  if (oldest == (block - 1) * block_size_) return ext_;  // block - 1 whole, then the prefix
+  // block_size_ <= window / 2 puts the oldest sample in block - 2.
+  merged_ = suffixes_[(block - 2) % 2][oldest - (block - 2) * block_size_];
+  merged_.merge(ext_);
   return merged_;
 }
 

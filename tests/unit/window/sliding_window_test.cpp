@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -102,34 +103,63 @@ TEST(RowFactor, RefusesSizesItCannotHold) {
   EXPECT_THROW(SlidingWindowQR(2, 0), std::invalid_argument);
 }
 
+// Every window length, the small ones included: the blocks are of
+// max(1, window / 2) samples, and which factors make the window changes with
+// the length's parity and as it fills.
 TEST(SlidingWindowQR, HoldsExactlyTheLastWindowSamples) {
-  // Samples with 0 to 3 rows each, so that row counts and sample counts differ.
-  std::mt19937_64 rng(11);
+  for (const std::size_t W : {1u, 2u, 3u, 4u, 5u, 7u, 30u}) {
+    // Samples with 0 to 3 rows each, so that row counts and sample counts differ.
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> n01;
+    const Eigen::Index k = 2;
+    const std::size_t n = 4 * W + 40;
+    std::vector<Eigen::MatrixXd> As;
+    std::vector<Eigen::VectorXd> bs;
+    std::vector<std::vector<int>> ks;
+    SlidingWindowQR queue(k, W);
+    EXPECT_EQ(queue.current().rows(), 0u);
+    for (std::size_t s = 0; s < n; ++s) {
+      const Eigen::Index m = static_cast<Eigen::Index>(s % 4);
+      As.push_back(Eigen::MatrixXd::NullaryExpr(m, k, [&] { return n01(rng); }));
+      bs.push_back(Eigen::VectorXd::NullaryExpr(m, [&] { return n01(rng); }));
+      ks.push_back(std::vector<int>(static_cast<std::size_t>(m), static_cast<int>(s % 2)));
+      queue.push(As.back(), bs.back(), ks.back());
+      RowFactor scratch(k);
+      const std::size_t first = s + 1 >= W ? s + 1 - W : 0;
+      for (std::size_t t = first; t <= s; ++t) scratch.add_rows(As[t], bs[t], ks[t]);
+      const RowFactor& held = queue.current();
+      EXPECT_EQ(queue.samples(), s - first + 1);
+      ASSERT_EQ(held.rows(), scratch.rows()) << "window " << W << ", sample " << s;
+      const Eigen::MatrixXd Th = held.triangle(), Ts = scratch.triangle();
+      EXPECT_LT((Th.transpose() * Th - Ts.transpose() * Ts).norm(),
+                1e-12 * (1.0 + Ts.squaredNorm()))
+          << "window " << W << ", sample " << s;
+      EXPECT_NEAR(held.centred_total_sum_of_squares(), scratch.centred_total_sum_of_squares(),
+                  1e-12 * (1.0 + scratch.centred_total_sum_of_squares()))
+          << "window " << W << ", sample " << s;
+    }
+  }
+}
+
+// The worst case, not the average, is bounded: no push rotates more than its
+// own rows twice and one older sample's once, at any window length. (The
+// two-stack queue it replaced rebuilt all `window` samples' suffix factors in
+// one push: 30 samples' rows at window 30.)
+TEST(SlidingWindowQR, NoPushDoesMoreThanAConstantAmountOfWork) {
+  std::mt19937_64 rng(5);
   std::normal_distribution<double> n01;
-  const Eigen::Index k = 2;
-  const std::size_t W = 7, n = 60;
-  std::vector<Eigen::MatrixXd> As;
-  std::vector<Eigen::VectorXd> bs;
-  std::vector<std::vector<int>> ks;
-  SlidingWindowQR queue(k, W);
-  for (std::size_t s = 0; s < n; ++s) {
-    const Eigen::Index m = static_cast<Eigen::Index>(s % 4);
-    As.push_back(Eigen::MatrixXd::NullaryExpr(m, k, [&] { return n01(rng); }));
-    bs.push_back(Eigen::VectorXd::NullaryExpr(m, [&] { return n01(rng); }));
-    ks.push_back(std::vector<int>(static_cast<std::size_t>(m), static_cast<int>(s % 2)));
-    queue.push(As.back(), bs.back(), ks.back());
-    RowFactor scratch(k);
-    const std::size_t first = s + 1 >= W ? s + 1 - W : 0;
-    for (std::size_t t = first; t <= s; ++t) scratch.add_rows(As[t], bs[t], ks[t]);
-    const RowFactor& held = queue.current();
-    EXPECT_EQ(queue.samples(), s - first + 1);
-    ASSERT_EQ(held.rows(), scratch.rows()) << s;
-    const Eigen::MatrixXd Th = held.triangle(), Ts = scratch.triangle();
-    EXPECT_LT((Th.transpose() * Th - Ts.transpose() * Ts).norm(), 1e-12 * (1.0 + Ts.squaredNorm()))
-        << s;
-    EXPECT_NEAR(held.centred_total_sum_of_squares(), scratch.centred_total_sum_of_squares(),
-                1e-12 * (1.0 + scratch.centred_total_sum_of_squares()))
-        << s;
+  for (const std::size_t W : {1u, 2u, 9u, 30u, 200u}) {
+    SlidingWindowQR queue(3, W);
+    std::size_t worst = 0;
+    for (std::size_t s = 0; s < 5 * W + 10; ++s) {
+      const Eigen::MatrixXd A = Eigen::MatrixXd::NullaryExpr(2, 3, [&] { return n01(rng); });
+      const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(2, [&] { return n01(rng); });
+      const std::vector<int> kinds{0, 1};
+      queue.push(A, b, kinds);
+      worst = std::max(worst, queue.rows_rotated_by_last_push());
+    }
+    // Two rows into the prefix and `ext`, and one older sample's two into a suffix.
+    EXPECT_EQ(worst, 6u) << "window " << W;
   }
 }
 
@@ -143,10 +173,16 @@ TEST(SlidingWindowQR, HoldsExactlyTheLastWindowSamples) {
 // 1e4); in every window, chi^2, the condition number and the unexplained
 // share 1 - R^2 to 1e-9, and the estimate within the double-precision bound
 // 1e-9 + 0.1 eps cond^2 (measured: at most 0.013 eps cond^2).
+// R^2 = 1 - SSR/SST is itself ill-conditioned where a window explains almost
+// nothing: a relative rounding d of SSR/SST moves it by (1 - R^2) d, relative
+// (1 - R^2) / R^2 d (c3 windows have R^2 ~1e-3, where 1e-12 in SSR, the
+// from-scratch fit's own rounding, is 1e-9 in R^2). So R^2's relative
+// difference is divided by that sensitivity where it exceeds 1 (R^2 < 1/2);
+// the raw worst is printed.
 constexpr double kWellConditioned = 1e5;
 
 struct Disagreement {
-  double x = 0.0, r2 = 0.0;  // well-conditioned windows
+  double x = 0.0, r2 = 0.0, r2_raw = 0.0;  // well-conditioned windows
   double chi2 = 0.0, condition = 0.0, unexplained = 0.0, x_over_bound = 0.0;  // every window
   double x_ill = 0.0, r2_ill = 0.0;  // the others, for the record
   std::size_t compared = 0, well_conditioned = 0, rank_mismatches = 0;
@@ -191,7 +227,8 @@ Disagreement compare_over_stream(const test::CyclicRows& stream, std::size_t sam
     if (ref.condition <= kWellConditioned) {
       ++d.well_conditioned;
       d.x = std::max(d.x, dx);
-      d.r2 = std::max(d.r2, dr2);
+      d.r2 = std::max(d.r2, dr2 / std::max(1.0, (1.0 - r2_ref) / std::abs(r2_ref)));
+      d.r2_raw = std::max(d.r2_raw, dr2);
     } else {
       d.x_ill = std::max(d.x_ill, dx);
       d.r2_ill = std::max(d.r2_ill, dr2);
@@ -227,9 +264,9 @@ TEST_P(LongStream, EqualsTheFromScratchFitTo1e9Relative) {
   EXPECT_LT(d.x_over_bound, 1.0);
   std::cout << GetParam().name << ": " << d.compared << " windows compared over " << kStreamSamples
             << " samples, " << d.well_conditioned << " with condition <= 1e5; worst relative x "
-            << d.x << ", R^2 " << d.r2 << ", chi2 " << d.chi2 << ", condition " << d.condition
-            << ", 1 - R^2 " << d.unexplained << "; condition > 1e5: x " << d.x_ill << ", R^2 "
-            << d.r2_ill << "\n";
+            << d.x << ", R^2 " << d.r2 << " over its sensitivity (" << d.r2_raw << " raw), chi2 "
+            << d.chi2 << ", condition " << d.condition << ", 1 - R^2 " << d.unexplained
+            << "; condition > 1e5: x " << d.x_ill << ", R^2 " << d.r2_ill << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(PegInHole, LongStream,

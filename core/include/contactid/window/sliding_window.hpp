@@ -1,30 +1,37 @@
 // The RowFactor of the last `window` samples of a stream, kept up to date
-// with O(1) amortised work per sample (issue 5, item 1).
+// with O(1) work per sample in the worst case, not only on average (issue 5,
+// items 1 and 3: a live estimator beside a control loop is judged by its
+// slowest sample).
 //
 // Why not windowed normal equations or QR downdating: both remove the
 // leaving sample by subtraction. Normal equations square the condition
 // number (the c1 model's column-scaled windows reach ~1e5, so A^T A ~1e10
 // and the estimate keeps ~6 digits) and downdating is forward-unstable in
 // the same directions; both also accumulate rounding over a long stream and
-// need re-anchoring. Instead the window is a queue made of two stacks
-// (sliding-window aggregation, e.g. Tangwongsan, Hirzel & Schneider 2017):
-//   * the back holds the samples pushed since the last flip, and one factor
-//     of all of them, updated by Givens rotations as each sample arrives;
-//   * the front holds older samples as suffix factors: front[i] stands for
-//     samples i .. end of the front; the oldest sample leaves by moving the
-//     front's start one place;
-//   * when the front runs empty, the back's samples are flipped into it,
-//     their suffix factors rebuilt from the stored rows (about one extra row
-//     update per sample, amortised);
-//   * the window's factor is front[start] merged with the back factor: one
-//     merge of two (k+1)-square triangles, O(k^3), independent of the window.
-// Nothing is ever removed by subtraction, so every window's factor is an
-// orthogonal reduction of exactly that window's rows: as accurate as a
-// from-scratch Householder QR at any position in any stream, and the flip is
-// a full re-anchoring every `window` samples for free. The cost per sample
-// is amortised: a flip rebuilds up to `window` suffix factors at once.
+// need re-anchoring. Instead the window is aggregated from factors of
+// exactly its own rows (sliding-window aggregation, Tangwongsan, Hirzel &
+// Schneider 2017), in blocks of b = max(1, window / 2) consecutive samples:
+//   * the current block c is kept as its prefix factor (its samples so far),
+//     and as `ext`, the previous block's whole factor merged with that
+//     prefix, both updated by Givens rotations as each sample arrives;
+//   * the block before it, c - 1, has its rows stored, and at each push one
+//     of its suffix factors (samples i .. end of the block) is built from
+//     them, newest first, so that all b are ready when block c ends;
+//   * with b <= window / 2 the window's oldest sample is then always in block
+//     c - 2, whose suffixes are complete, or is the first of block c - 1: the
+//     window's factor is a suffix of block c - 2 merged with `ext` (one merge
+//     of two (k+1)-square triangles, O(k^3)), or `ext` itself.
+// A push thus rotates its rows into two factors and one sample's rows into a
+// suffix: about one row update per row more than the amortised two-stack
+// queue (which rebuilt `window` suffix factors at once every `window`
+// samples, so that one sample in `window` cost several times the others),
+// and none ever more. Nothing is removed by subtraction, so every window's
+// factor is an orthogonal reduction of exactly that window's rows: as
+// accurate as a from-scratch Householder QR at any position in any stream,
+// re-anchored with every block.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -44,32 +51,45 @@ class SlidingWindowQR {
             std::span<const int> kinds);
 
   /// Samples currently held (at most window()).
-  std::size_t samples() const { return front_size() + back_samples(); }
+  std::size_t samples() const { return pushed_ < window_ ? pushed_ : window_; }
   std::size_t window() const { return window_; }
   bool full() const { return samples() == window_; }
 
   /// The factor of the samples held. Valid until the next push.
   const RowFactor& current();
 
+  /// Rows the last push rotated into a factor: bounded by three times the
+  /// largest sample's rows, whatever the window (the worst case above).
+  std::size_t rows_rotated_by_last_push() const { return rows_rotated_; }
+
  private:
-  std::size_t front_size() const { return front_end_ - front_begin_; }
-  std::size_t back_samples() const { return back_row_begin_.size(); }
-  void drop_oldest();
-  void flip();
+  // The stored rows of one block: [A b] row-major, unknowns + 1 per row,
+  // their kinds, and where each sample's rows begin.
+  struct BlockRows {
+    std::vector<double> values;
+    std::vector<int> kinds;
+    std::vector<std::size_t> sample_begin;
+    void clear();
+  };
+
+  void start_block(std::size_t block);
+  // Builds suffix factor `sample` of block `block` from the one after it.
+  void build_suffix(std::size_t block, std::size_t sample);
 
   Eigen::Index unknowns_;
   std::size_t window_;
   bool track_kinds_;
-  // Front: suffix factors of [front_begin_, front_end_).
-  std::vector<RowFactor> front_;
-  std::size_t front_begin_ = 0, front_end_ = 0;
-  // Back: the samples' rows ([A b] row-major, unknowns + 1 per row), kinds,
-  // where each sample's rows begin, and the factor of all of them.
-  std::vector<double> back_rows_;
-  std::vector<int> back_kinds_;
-  std::vector<std::size_t> back_row_begin_;
-  RowFactor back_;
+  std::size_t block_size_;
+  std::size_t pushed_ = 0;
+  // Indexed by block parity: the current block's rows and the previous
+  // one's; the suffixes being built (previous block) and those in use (the
+  // block before it).
+  std::array<BlockRows, 2> rows_;
+  std::array<std::vector<RowFactor>, 2> suffixes_;
+  RowFactor prefix_;  // the current block's samples so far
+  RowFactor ext_;     // the previous block's whole factor merged with prefix_
   RowFactor merged_;
+  std::size_t rows_rotated_ = 0;
 };
 
 }  // namespace contactid::window
