@@ -67,44 +67,37 @@ struct ContactRowsAlong {
   }
 };
 
-}  // namespace
+// One row of the state's system, as the builders receive it: the columns it
+// touches and A's and Z's values there, b, the row's kind and sample.
+struct StateRow {
+  std::vector<Eigen::Index> columns;
+  std::vector<double> a, z;
+  double b = 0.0;
+  int kind = 0, sample = 0;
+};
 
-LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments,
-                                Instruments instruments) {
-  const bool with_z = instruments == Instruments::made;
-  const StateLayout layout = state_layout(state, segments.size());
+// Calls sink(row) for every row of the state over the segments, in order.
+// Every sample's rows first, so that each row's instrument can be made from
+// the same rows of the samples before and after it; each contact's rows of a
+// segment in one block (a heap block per sample cost more than the rows),
+// reused from segment to segment.
+template <class Sink>
+void for_each_row(const StateModel& state, const StateLayout& layout,
+                  std::span<const SegmentPoses> segments, bool with_z, Sink&& sink) {
   // Column of each contact's parameter and of each of its constant coordinates.
-  std::vector<std::vector<std::size_t>> param_col(state.contacts.size());
+  std::vector<std::vector<Eigen::Index>> param_col(state.contacts.size());
   std::vector<std::size_t> local_offset(state.contacts.size());
   std::size_t offset = 0;
   for (std::size_t c = 0; c < state.contacts.size(); ++c) {
     for (const auto& p : state.contacts[c].parameters)
-      param_col[c].push_back(static_cast<std::size_t>(
+      param_col[c].push_back(static_cast<Eigen::Index>(
           std::find(layout.globals.begin(), layout.globals.end(), p) - layout.globals.begin()));
     local_offset[c] = offset;
     offset += state.contacts[c].constant_coordinates.size();
   }
-
-  std::size_t max_rows = 0;
-  for (const auto& seg : segments)
-    for (const auto& c : state.contacts) max_rows += seg.poses.size() * c.rows_per_sample();
-
-  LinearSystem sys;
-  sys.unknowns = layout.names();
-  sys.A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(max_rows),
-                                static_cast<Eigen::Index>(layout.unknown_count()));
-  sys.b.resize(static_cast<Eigen::Index>(max_rows));
-  sys.row_kind.reserve(max_rows);
-  sys.row_sample.reserve(max_rows);
-
-  if (with_z) sys.Z = Eigen::MatrixXd::Zero(sys.A.rows(), sys.A.cols());
-  // Every sample's rows first, so that each row's instrument can be made
-  // from the same rows of the samples before and after it; each contact's
-  // rows of a segment in one block (a heap block per sample cost more than
-  // the rows), reused from segment to segment.
   std::vector<ContactRowsAlong> rows(state.contacts.size());
   ContactRows scratch;
-  Eigen::Index row = 0;
+  StateRow row;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const auto& seg = segments[s];
     for (std::size_t c = 0; c < state.contacts.size(); ++c)
@@ -118,7 +111,7 @@ LinearSystem build_state_system(const StateModel& state, std::span<const Segment
         const bool after = i + 1 < seg.poses.size() && along.count[i + 1] == count;
         const auto own = along.a(i);
         const std::size_t P = contact.parameters.size();
-        for (int r = 0; r < count; ++r, ++row) {
+        for (int r = 0; r < count; ++r) {
           // The row's instrument: the mean of the same row before and after,
           // or the one neighbour there is, or the row itself.
           auto z = [&](Eigen::Index j) {
@@ -127,27 +120,108 @@ LinearSystem build_state_system(const StateModel& state, std::span<const Segment
             if (after) return along.a(i + 1)(r, j);
             return own(r, j);
           };
-          for (std::size_t j = 0; j < P; ++j) {
+          row.columns.clear();
+          row.a.clear();
+          row.z.clear();
+          const std::size_t width = P + contact.constant_coordinates.size();
+          for (std::size_t j = 0; j < width; ++j) {
             const auto jj = static_cast<Eigen::Index>(j);
-            sys.A(row, param_col[c][j]) += own(r, jj);
-            if (with_z) sys.Z(row, param_col[c][j]) += z(jj);
+            row.columns.push_back(
+                j < P ? param_col[c][j]
+                      : static_cast<Eigen::Index>(layout.local_column(s, local_offset[c] + j - P)));
+            row.a.push_back(own(r, jj));
+            if (with_z) row.z.push_back(z(jj));
           }
-          for (std::size_t j = 0; j < contact.constant_coordinates.size(); ++j) {
-            const auto col = layout.local_column(s, local_offset[c] + j);
-            const auto jj = static_cast<Eigen::Index>(P + j);
-            sys.A(row, col) = own(r, jj);
-            if (with_z) sys.Z(row, col) = z(jj);
-          }
-          sys.b(row) = along.b[3 * i + static_cast<std::size_t>(r)];
-          sys.row_kind.push_back(static_cast<int>(c * 3 + r));
-          sys.row_sample.push_back(static_cast<int>(seg.first_sample_id + i));
+          row.b = along.b[3 * i + static_cast<std::size_t>(r)];
+          row.kind = static_cast<int>(c * 3 + static_cast<std::size_t>(r));
+          row.sample = static_cast<int>(seg.first_sample_id + i);
+          sink(row);
         }
       }
     }
   }
-  sys.A.conservativeResize(row, Eigen::NoChange);
-  if (with_z) sys.Z.conservativeResize(row, Eigen::NoChange);
-  sys.b.conservativeResize(row);
+}
+
+std::size_t most_rows(const StateModel& state, std::span<const SegmentPoses> segments) {
+  std::size_t rows = 0;
+  for (const auto& seg : segments)
+    for (const auto& c : state.contacts) rows += seg.poses.size() * c.rows_per_sample();
+  return rows;
+}
+
+}  // namespace
+
+LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments,
+                                Instruments instruments) {
+  const bool with_z = instruments == Instruments::made;
+  const StateLayout layout = state_layout(state, segments.size());
+  const std::size_t max_rows = most_rows(state, segments);
+  LinearSystem sys;
+  sys.unknowns = layout.names();
+  sys.A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(max_rows),
+                                static_cast<Eigen::Index>(layout.unknown_count()));
+  sys.b.resize(static_cast<Eigen::Index>(max_rows));
+  sys.row_kind.reserve(max_rows);
+  sys.row_sample.reserve(max_rows);
+  if (with_z) sys.Z = Eigen::MatrixXd::Zero(sys.A.rows(), sys.A.cols());
+  Eigen::Index i = 0;
+  for_each_row(state, layout, segments, with_z, [&](const StateRow& row) {
+    // A parameter two contacts share sits in one column of each one's rows.
+    for (std::size_t q = 0; q < row.columns.size(); ++q) {
+      sys.A(i, row.columns[q]) += row.a[q];
+      if (with_z) sys.Z(i, row.columns[q]) += row.z[q];
+    }
+    sys.b(i) = row.b;
+    sys.row_kind.push_back(row.kind);
+    sys.row_sample.push_back(row.sample);
+    ++i;
+  });
+  sys.A.conservativeResize(i, Eigen::NoChange);
+  if (with_z) sys.Z.conservativeResize(i, Eigen::NoChange);
+  sys.b.conservativeResize(i);
+  return sys;
+}
+
+BlockSystem build_state_blocks(const StateModel& state, std::span<const SegmentPoses> segments,
+                               Instruments instruments) {
+  const bool with_z = instruments == Instruments::made;
+  const StateLayout layout = state_layout(state, segments.size());
+  // The rows' entries, one after another (a few per row), then the blocks.
+  std::vector<Eigen::Index> columns;
+  std::vector<double> a, z;
+  std::vector<std::size_t> start{0};
+  std::vector<double> b;
+  BlockSystem sys;
+  sys.cols = static_cast<Eigen::Index>(layout.unknown_count());
+  sys.unknowns = layout.names();
+  sys.instruments = with_z;
+  for_each_row(state, layout, segments, with_z, [&](const StateRow& row) {
+    columns.insert(columns.end(), row.columns.begin(), row.columns.end());
+    a.insert(a.end(), row.a.begin(), row.a.end());
+    z.insert(z.end(), row.z.begin(), row.z.end());
+    start.push_back(columns.size());
+    b.push_back(row.b);
+    sys.row_kind.push_back(row.kind);
+    sys.row_sample.push_back(row.sample);
+  });
+  sys.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
+  assemble_blocks(sys, [&](Eigen::Index i, RowEntries& row) {
+    const std::size_t first = start[static_cast<std::size_t>(i)],
+                      last = start[static_cast<std::size_t>(i) + 1];
+    // Entries in one column (a parameter shared by the row's contact) add up.
+    for (std::size_t e = first; e < last; ++e) {
+      const auto at = std::find(row.columns.begin(), row.columns.end(), columns[e]);
+      if (at != row.columns.end()) {
+        const auto q = static_cast<std::size_t>(at - row.columns.begin());
+        row.a[q] += a[e];
+        if (with_z) row.z[q] += z[e];
+        continue;
+      }
+      row.columns.push_back(columns[e]);
+      row.a.push_back(a[e]);
+      if (with_z) row.z.push_back(z[e]);
+    }
+  });
   return sys;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <iterator>
 #include <limits>
+#include <numeric>
 #include <set>
 #include <string>
 #include <tuple>
@@ -75,7 +76,7 @@ void estimate_windows(const Context& ctx, const std::vector<StateModel>& states,
     const Job& job = jobs[j];
     const Segment& seg = result.segments[job.segment];
     const SegmentPoses sp = segment_poses(ctx, seg, job.first, W);
-    const LinearSystem sys = build_state_system(*job.state, std::span<const SegmentPoses>(&sp, 1));
+    const BlockSystem sys = build_state_blocks(*job.state, std::span<const SegmentPoses>(&sp, 1));
     const Solution sol = solve_system(sys, options.window_solve);
     WindowEstimate& w = out[j];
     w.state = job.state->name;
@@ -181,11 +182,11 @@ Eigen::MatrixXd fixed_covariance(const std::vector<std::string>& names,
 void second_pass(const StateModel& state, StateEstimate& est,
                  const std::vector<SegmentPoses>& parts, const EstimationResult& result,
                  const EstimationOptions& options) {
-  const LinearSystem sys = build_state_system(state, parts);
+  const BlockSystem sys = build_state_blocks(state, parts);
   std::vector<Eigen::Index> fixed, free;
   std::vector<std::string> fixed_names;
   const auto globals = state.global_parameters();
-  for (Eigen::Index j = 0; j < sys.cols(); ++j) {
+  for (Eigen::Index j = 0; j < sys.cols; ++j) {
     const auto& name = sys.unknowns[static_cast<std::size_t>(j)];
     const bool global = static_cast<std::size_t>(j) < globals.size();
     auto it = result.parameters.find(name);
@@ -200,22 +201,10 @@ void second_pass(const StateModel& state, StateEstimate& est,
   const auto nf = static_cast<Eigen::Index>(free.size());
   const auto nx = static_cast<Eigen::Index>(fixed.size());
   Eigen::VectorXd xf(nx);
-  Eigen::MatrixXd Af(sys.rows(), nx);
-  for (Eigen::Index k = 0; k < nx; ++k) {
-    xf(k) = result.parameters.at(fixed_names[k]).value;
-    Af.col(k) = sys.A.col(fixed[k]);
-  }
-  LinearSystem reduced;
-  reduced.A.resize(sys.rows(), nf);
-  reduced.Z.resize(sys.rows(), nf);
-  for (Eigen::Index k = 0; k < nf; ++k) {
-    reduced.A.col(k) = sys.A.col(free[k]);
-    reduced.Z.col(k) = sys.Z.col(free[k]);
-    reduced.unknowns.push_back(sys.unknowns[static_cast<std::size_t>(free[k])]);
-  }
+  for (Eigen::Index k = 0; k < nx; ++k) xf(k) = result.parameters.at(fixed_names[k]).value;
+  const Eigen::MatrixXd Af = dense_columns(sys, fixed);
+  BlockSystem reduced = with_columns(sys, free);
   reduced.b = sys.b - Af * xf;
-  reduced.row_kind = sys.row_kind;
-  reduced.row_sample = sys.row_sample;
   const Solution r = solve_system(reduced, options.solve);
 
   Solution full = r;
@@ -223,7 +212,7 @@ void second_pass(const StateModel& state, StateEstimate& est,
   if (r.identifiable) {
     const Eigen::MatrixXd K = estimate_gain(reduced, options.solve, Af);
     const Eigen::MatrixXd Cf = fixed_covariance(fixed_names, result);
-    const auto n = sys.cols();
+    const auto n = sys.cols;
     full.x.resize(n);
     full.covariance = Eigen::MatrixXd::Zero(n, n);
     const Eigen::MatrixXd Cff = r.covariance + K * Cf * K.transpose();
@@ -256,22 +245,22 @@ struct ConditionalModel {
 ConditionalModel conditional_model(const StateModel& state, const std::vector<SegmentPoses>& parts,
                                    const Solution& sol, const EstimationOptions& options) {
   ConditionalModel out;
-  const LinearSystem sys = build_state_system(state, parts);
+  const BlockSystem sys = build_state_blocks(state, parts);
   const auto g = static_cast<Eigen::Index>(state.global_parameters().size());
-  const Eigen::Index l = sys.cols() - g;
+  const Eigen::Index l = sys.cols - g;
   if (l <= 0) return out;
-  LinearSystem reduced;
-  reduced.A = sys.A.rightCols(l);
-  reduced.Z = sys.Z.rightCols(l);
-  reduced.b = sys.b - sys.A.leftCols(g) * sol.x.head(g);
-  reduced.row_kind = sys.row_kind;
-  reduced.row_sample = sys.row_sample;
-  reduced.unknowns.assign(sys.unknowns.begin() + g, sys.unknowns.end());
+  std::vector<Eigen::Index> global_columns(static_cast<std::size_t>(g)),
+      local_columns(static_cast<std::size_t>(l));
+  std::iota(global_columns.begin(), global_columns.end(), Eigen::Index{0});
+  std::iota(local_columns.begin(), local_columns.end(), g);
+  const Eigen::MatrixXd Ag = dense_columns(sys, global_columns);
+  BlockSystem reduced = with_columns(sys, local_columns);
+  reduced.b = sys.b - Ag * sol.x.head(g);
   const Solution r = solve_system(reduced, options.solve);
   if (!r.identifiable) return out;
   out.valid = true;
   out.global_count = g;
-  out.K = -estimate_gain(reduced, options.solve, sys.A.leftCols(g));
+  out.K = -estimate_gain(reduced, options.solve, Ag);
   out.C = r.covariance;
   return out;
 }
@@ -585,7 +574,7 @@ EstimationResult estimate_segments(const std::vector<StateModel>& states,
   // The states' systems are independent: solved in parallel, adopted in order.
   parallel_for(states.size(), options.threads, [&](std::size_t k) {
     if (!parts[k].empty())
-      first[k].solution = solve_system(build_state_system(states[k], parts[k]), options.solve);
+      first[k].solution = solve_system(build_state_blocks(states[k], parts[k]), options.solve);
   });
   for (std::size_t k = 0; k < states.size(); ++k) {
     if (states[k].contacts.empty() || parts[k].empty()) continue;

@@ -14,22 +14,16 @@ namespace {
 // one block into the triangular factor.
 constexpr Eigen::Index kMaxBlockRows = 256;
 
-bool touches(const std::vector<const Eigen::MatrixXd*>& matrices, Eigen::Index i, Eigen::Index j) {
-  for (const auto* M : matrices)
-    if (!((*M)(i, j) == 0.0)) return true;  // NaN counts as touched
-  return false;
-}
-
 // Columns ordered by the last row that touches them (then latest first row
 // first): the factor row of a column then only ever meets the columns of the
 // rows that touched it, a segment's window constants and the globals.
-std::vector<Eigen::Index> column_order(const std::vector<RowBlock>& blocks, Eigen::Index k) {
+std::vector<Eigen::Index> column_order(const std::vector<SystemBlock>& blocks, Eigen::Index k) {
   std::vector<Eigen::Index> first(static_cast<std::size_t>(k), -1), last(first);
   for (const auto& block : blocks)
     for (Eigen::Index j : block.columns) {
       auto& f = first[static_cast<std::size_t>(j)];
       if (f < 0) f = block.first;
-      last[static_cast<std::size_t>(j)] = block.first + block.count - 1;
+      last[static_cast<std::size_t>(j)] = block.first + block.count() - 1;
     }
   std::vector<Eigen::Index> order(static_cast<std::size_t>(k));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
@@ -43,10 +37,10 @@ std::vector<Eigen::Index> column_order(const std::vector<RowBlock>& blocks, Eige
 
 }  // namespace
 
-std::vector<RowBlock> row_blocks(const std::vector<const Eigen::MatrixXd*>& matrices) {
+std::vector<RowBlock> row_blocks(
+    Eigen::Index m, Eigen::Index k,
+    const std::function<void(Eigen::Index, std::vector<Eigen::Index>&)>& row_columns_of) {
   std::vector<RowBlock> blocks;
-  if (matrices.empty()) return blocks;
-  const Eigen::Index m = matrices.front()->rows(), k = matrices.front()->cols();
   std::vector<unsigned char> in_block(static_cast<std::size_t>(k), 0);
   std::vector<Eigen::Index> row_columns;
   std::size_t limit = 0;
@@ -58,8 +52,7 @@ std::vector<RowBlock> row_blocks(const std::vector<const Eigen::MatrixXd*>& matr
   };
   for (Eigen::Index i = 0; i < m; ++i) {
     row_columns.clear();
-    for (Eigen::Index j = 0; j < k; ++j)
-      if (touches(matrices, i, j)) row_columns.push_back(j);
+    row_columns_of(i, row_columns);
     std::size_t added = 0;
     for (Eigen::Index j : row_columns) added += !in_block[static_cast<std::size_t>(j)];
     const bool fits = !blocks.empty() && blocks.back().count < kMaxBlockRows &&
@@ -81,42 +74,34 @@ std::vector<RowBlock> row_blocks(const std::vector<const Eigen::MatrixXd*>& matr
   return blocks;
 }
 
-Eigen::MatrixXd block_cross(const std::vector<RowBlock>& blocks, const Eigen::MatrixXd& X,
-                            const Eigen::MatrixXd& Y) {
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(X.cols(), Y.cols());
-  for (const auto& block : blocks) {
-    const auto rows = Eigen::seqN(block.first, block.count);
-    const Eigen::MatrixXd Xb = X(rows, block.columns), Yb = Y(rows, block.columns);
-    out(block.columns, block.columns) += Xb.transpose() * Yb;
-  }
+Eigen::MatrixXd block_cross(const BlockSystem& system, BlockPart X, BlockPart Y) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(system.cols, system.cols);
+  for (const auto& block : system.blocks)
+    out(block.columns, block.columns) += (block.*X).transpose() * (block.*Y);
   return out;
 }
 
-Eigen::MatrixXd block_gram_of_difference(const std::vector<RowBlock>& blocks,
-                                         const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) {
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(X.cols(), X.cols());
-  for (const auto& block : blocks) {
-    const auto rows = Eigen::seqN(block.first, block.count);
-    const Eigen::MatrixXd D = X(rows, block.columns) - Y(rows, block.columns);
+Eigen::MatrixXd block_gram_of_difference(const BlockSystem& system) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(system.cols, system.cols);
+  for (const auto& block : system.blocks) {
+    const Eigen::MatrixXd D = block.A - block.Z;
     out(block.columns, block.columns) += D.transpose() * D;
   }
   return out;
 }
 
-Eigen::MatrixXd block_cross_dense(const std::vector<RowBlock>& blocks, const Eigen::MatrixXd& X,
+Eigen::MatrixXd block_cross_dense(const BlockSystem& system, BlockPart X,
                                   const Eigen::MatrixXd& Y) {
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(X.cols(), Y.cols());
-  for (const auto& block : blocks) {
-    const auto rows = Eigen::seqN(block.first, block.count);
-    const Eigen::MatrixXd Xb = X(rows, block.columns);
-    out(block.columns, Eigen::all) += Xb.transpose() * Y.middleRows(block.first, block.count);
-  }
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(system.cols, Y.cols());
+  for (const auto& block : system.blocks)
+    out(block.columns, Eigen::all) +=
+        (block.*X).transpose() * Y.middleRows(block.first, block.count());
   return out;
 }
 
-Eigen::MatrixXd triangular_factor(const std::vector<RowBlock>& blocks, const Eigen::MatrixXd& X,
-                                  const Eigen::MatrixXd& Y) {
-  const Eigen::Index k = X.cols(), c = Y.cols(), total = k + c;
+Eigen::MatrixXd triangular_factor(const BlockSystem& system, const Eigen::MatrixXd& Y) {
+  const auto& blocks = system.blocks;
+  const Eigen::Index k = system.cols, c = Y.cols(), total = k + c;
   // position[j]: where original column j (of [X Y]) stands in the factor's order.
   std::vector<Eigen::Index> order = column_order(blocks, k);
   for (Eigen::Index j = 0; j < c; ++j) order.push_back(k + j);
@@ -128,7 +113,12 @@ Eigen::MatrixXd triangular_factor(const std::vector<RowBlock>& blocks, const Eig
   std::vector<std::vector<Eigen::Index>> touched(static_cast<std::size_t>(total));
   std::vector<unsigned char> mark(static_cast<std::size_t>(total), 0);
   std::vector<Eigen::Index> cols;
+  // within[j]: where column j stands in the current block's columns, or -1.
+  std::vector<Eigen::Index> within(static_cast<std::size_t>(k), -1);
   for (const auto& block : blocks) {
+    const Eigen::Index count = block.count();
+    for (std::size_t q = 0; q < block.columns.size(); ++q)
+      within[static_cast<std::size_t>(block.columns[q])] = static_cast<Eigen::Index>(q);
     // The block's columns and, closed over, the columns of the factor rows
     // they meet: the merge touches nothing else.
     cols.clear();
@@ -144,12 +134,17 @@ Eigen::MatrixXd triangular_factor(const std::vector<RowBlock>& blocks, const Eig
       for (Eigen::Index p : touched[static_cast<std::size_t>(cols[q])]) add(p);
     std::sort(cols.begin(), cols.end());
     const auto w = static_cast<Eigen::Index>(cols.size());
-    Eigen::MatrixXd stacked(w + block.count, w);
+    Eigen::MatrixXd stacked(w + count, w);
     stacked.topRows(w) = R(cols, cols);
     for (Eigen::Index q = 0; q < w; ++q) {
+      // A column of the factor rows met but not of the block's rows is zero there.
       const Eigen::Index j = order[cols[static_cast<std::size_t>(q)]];
-      stacked.col(q).tail(block.count) = j < k ? X.col(j).segment(block.first, block.count)
-                                               : Y.col(j - k).segment(block.first, block.count);
+      if (j >= k)
+        stacked.col(q).tail(count) = Y.col(j - k).segment(block.first, count);
+      else if (within[static_cast<std::size_t>(j)] >= 0)
+        stacked.col(q).tail(count) = block.A.col(within[static_cast<std::size_t>(j)]);
+      else
+        stacked.col(q).tail(count).setZero();
     }
     const Eigen::HouseholderQR<Eigen::MatrixXd> qr(stacked);
     const Eigen::Index h = std::min(w, stacked.rows());
@@ -160,6 +155,7 @@ Eigen::MatrixXd triangular_factor(const std::vector<RowBlock>& blocks, const Eig
       touched[static_cast<std::size_t>(cols[static_cast<std::size_t>(q)])].assign(cols.begin() + q,
                                                                                   cols.end());
     for (Eigen::Index p : cols) mark[static_cast<std::size_t>(p)] = 0;
+    for (Eigen::Index j : block.columns) within[static_cast<std::size_t>(j)] = -1;
   }
   // Back to the original column order (the rows stay in the factor's order).
   Eigen::MatrixXd T(total, total);

@@ -10,6 +10,7 @@
 
 #include "contactid/closure/bound_contact.hpp"
 #include "contactid/pose.hpp"
+#include "contactid/solve/block_system.hpp"
 #include "contactid/solve/linear_system.hpp"
 
 namespace contactid {
@@ -57,5 +58,11 @@ enum class Instruments { made, omitted };
 /// Z is left empty.
 LinearSystem build_state_system(const StateModel& state, std::span<const SegmentPoses> segments,
                                 Instruments instruments = Instruments::made);
+
+/// The same system by row blocks (contactid/solve/block_system.hpp), never
+/// dense: what the estimation over many segments solves (its dense A and Z
+/// grow as the square of the log length).
+BlockSystem build_state_blocks(const StateModel& state, std::span<const SegmentPoses> segments,
+                               Instruments instruments = Instruments::made);
 
 }  // namespace contactid

@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "contactid/solve/block_system.hpp"
 #include "contactid/solve/linear_system.hpp"
 
 namespace contactid {
@@ -79,7 +80,11 @@ struct Solution {
   int index_of(const std::string& unknown) const;
 };
 
+/// Each function takes the system dense or by row blocks
+/// (contactid/solve/block_system.hpp); a dense system is solved through its
+/// blocks, so both give the same results.
 Solution solve_system(const LinearSystem& system, const SolveOptions& options);
+Solution solve_system(const BlockSystem& system, const SolveOptions& options);
 
 /// G * rhs, where G maps b to the estimate (x = G b) for LS and IV; TLS, which
 /// is not linear in b, uses the LS gain. Used to propagate the uncertainty of
@@ -87,12 +92,16 @@ Solution solve_system(const LinearSystem& system, const SolveOptions& options);
 /// the estimate by -G A_f dx_f.
 Eigen::MatrixXd estimate_gain(const LinearSystem& system, const SolveOptions& options,
                               const Eigen::MatrixXd& rhs);
+Eigen::MatrixXd estimate_gain(const BlockSystem& system, const SolveOptions& options,
+                              const Eigen::MatrixXd& rhs);
 
 /// R^2 with the total sum of squares centred per row kind.
 double centred_r2(const LinearSystem& system, const Eigen::VectorXd& x);
+double centred_r2(const BlockSystem& system, const Eigen::VectorXd& x);
 
 /// Which columns hold no measurement (constant within every row kind).
 std::vector<bool> exact_columns(const LinearSystem& system);
+std::vector<bool> exact_columns(const BlockSystem& system);
 
 /// "0.707*c1.u - 0.707*c1.v": the unknowns that carry a direction.
 std::string describe_direction(const Eigen::VectorXd& direction,
