@@ -201,9 +201,12 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     return starts.nearest(aligned_window_start(i, n, W, alignment), lo, hi);
   };
 
-  const StateRows rows = state_rows(state, poses);
+  // Over a long log the state's rows are the largest thing here: A is held
+  // once, in A_ext (free columns, then the fixed ones where they get a
+  // prior), and once whitened.
+  StateRows rows = state_rows(state, poses);
   const Columns cols = split_columns(rows.unknowns, fixed.values);
-  const Eigen::MatrixXd A_fixed = columns_of(rows.A, cols.fixed);
+  Eigen::MatrixXd A_fixed = columns_of(rows.A, cols.fixed);
   const Eigen::VectorXd b = rows.b - A_fixed * cols.fixed_values;
   const auto nf = static_cast<Eigen::Index>(cols.fixed.size());
   Eigen::MatrixXd C_fixed = Eigen::MatrixXd::Zero(nf, nf);
@@ -215,7 +218,10 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
       const auto it = row->second.find(rows.unknowns[static_cast<std::size_t>(cols.fixed[c])]);
       if (it != row->second.end()) C_fixed(a, c) = it->second;
     }
-  const Eigen::MatrixXd A = columns_of(rows.A, cols.free);
+  const auto free_count = static_cast<Eigen::Index>(cols.free.size());
+  Eigen::MatrixXd A_ext(rows.A.rows(), free_count + nf);
+  A_ext.leftCols(free_count) = columns_of(rows.A, cols.free);
+  rows.A.resize(0, 0);
   auto block_rows = [&](std::size_t first, std::size_t count) {
     return std::pair<Eigen::Index, Eigen::Index>{rows.offset[first],
                                                  rows.offset[first + count] - rows.offset[first]};
@@ -234,7 +240,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   std::vector<Eigen::VectorXd> reference(starts.size());
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const auto [r0, m] = block_rows(starts[k], W);
-    reference[k] = fit_block(A.middleRows(r0, m), b.segment(r0, m)).x;
+    reference[k] = fit_block(A_ext.leftCols(free_count).middleRows(r0, m), b.segment(r0, m)).x;
   }
 
   // The fixed values may move within their uncertainty: their deviations
@@ -245,25 +251,37 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   if (nf > 0) {
     Eigen::LLT<Eigen::MatrixXd> llt(C_fixed);
     if (llt.info() == Eigen::Success && C_fixed.diagonal().minCoeff() > 0.0) {
-      prior = Eigen::MatrixXd::Zero(nf, A.cols() + nf);
+      prior = Eigen::MatrixXd::Zero(nf, free_count + nf);
       prior.rightCols(nf) = llt.matrixL().solve(Eigen::MatrixXd::Identity(nf, nf));
     }
   }
   const Eigen::Index np = prior.rows();
-  Eigen::MatrixXd A_ext(A.rows(), A.cols() + np);
-  A_ext.leftCols(A.cols()) = A;
-  if (np > 0) A_ext.rightCols(np) = A_fixed;
+  if (np > 0)
+    A_ext.rightCols(np) = A_fixed;
+  else
+    A_ext.conservativeResize(Eigen::NoChange, free_count);
+  A_fixed.resize(0, 0);
   Eigen::MatrixXd Aw = A_ext;
   Eigen::VectorXd bw = b;
   std::vector<unsigned char> usable(n, 0);
   std::vector<Eigen::Index> usable_rows(n + 1, 0);  // prefix sums
+  // residual_covariance's values, its buffers kept from sample to sample.
+  const StateColumns columns = state_columns(state);
+  std::vector<ContactSensitivity> sensitivities(state.contacts.size());
+  std::vector<const ContactSensitivity*> sensitivity_of(state.contacts.size());
+  for (std::size_t c = 0; c < state.contacts.size(); ++c) sensitivity_of[c] = &sensitivities[c];
+  PoseSensitiveRows sensitive;
+  Eigen::MatrixXd J, C;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Index r0 = rows.offset[i], m = rows.rows_of(i);
     bool ok = m > 0;
     if (ok) {
       const Eigen::VectorXd y =
           full_unknowns(reference[fitted_window_of(i, WindowAlignment::centered)]);
-      const Eigen::MatrixXd C = residual_covariance(state, poses[i], y, noise, m);
+      for (std::size_t c = 0; c < state.contacts.size(); ++c)
+        contact_sensitivity(state.contacts[c], poses[i], sensitivities[c]);
+      assemble_pose_sensitive_rows(columns, sensitivity_of, sensitive);
+      residual_covariance_of(sensitive, y, noise, m, J, C);
       Eigen::LLT<Eigen::MatrixXd> llt;
       if (C.size() > 0) llt.compute(C);
       ok = C.size() > 0 && llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0;
