@@ -45,6 +45,7 @@ segmentation:                   # which state each sample is in (docs/segmentati
   lift_off_cost: 3.0            # cost per sample of a contact lost for a moment (a bounce); 1e9: off
   boundaries: posterior_median  # posterior_median | most_likely: where a change of state goes
   max_iterations: 10            # segmentation-estimation rounds
+  proposal_support_windows: 200 # the loop's start is scored on at most this many windows of samples; 0: all
   r2_threshold: 0.99            # paper method: R^2 acceptance (paper: 0.99)
   condition_limit: 1.0e4        # paper method: column-scaled condition number limit
   estimator: tls                # paper method: ls | tls (mixed LS-TLS, the paper's choice)

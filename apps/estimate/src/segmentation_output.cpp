@@ -85,6 +85,7 @@ json segmentation_json(const SegmentationOutcome& outcome, SegmentationMethod me
               {"converged", outcome.converged},
               {"cycled", outcome.cycled},
               {"chosen_iteration", outcome.chosen_iteration},
+              {"proposal_support_samples", outcome.proposal_support_samples},
               {"window_stride", stride},
               {"window_fits", window_fits(outcome, poses, std::max<std::size_t>(stride, 1))}};
   json out = {{"segmentation", seg}};
@@ -106,6 +107,15 @@ void print_segmentation_summary(std::ostream& out, const SegmentationOutcome& ou
                 outcome.noise.orientation_std * 180.0 / std::numbers::pi,
                 outcome.noise_estimated ? "estimated from the data" : "from the task config");
   out << line;
+  std::size_t total = 0;
+  for (const auto& input : outcome.states) total += input.size();
+  if (outcome.proposal_support_samples > 0 && outcome.proposal_support_samples < total) {
+    std::snprintf(line, sizeof line,
+                  "  the loop's start chosen on %zu of the %zu samples "
+                  "(segmentation.proposal_support_windows)\n",
+                  outcome.proposal_support_samples, total);
+    out << line;
+  }
   if (!agreement) return;
   std::snprintf(line, sizeof line,
                 "agreement with the label column: %.2f%% of %zu samples, %.2f%% of those labelled "

@@ -92,6 +92,8 @@ std::vector<FixedValues> known_globals(const SegmentationSetup& setup,
 
 // At most this many hypotheses per state (windows spread evenly over the inputs).
 constexpr std::size_t kMaxHypotheses = 40;
+// Windows per stretch of the proposals' support (support_stretches).
+constexpr std::size_t kSupportPieceWindows = 20;
 
 // The start of the loop. Windows of 30 samples do not tell the states apart
 // while the global parameters are free (each model fits most short motions;
@@ -100,9 +102,46 @@ constexpr std::size_t kMaxHypotheses = 40;
 // So each window of each state proposes its global parameters (a free fit),
 // and the proposal that explains the most evidence over all inputs (sum of
 // the positive sample scores with it fixed) is the state's start.
+// The stretches of the inputs the proposals' support is summed over: every
+// input whole while the log holds at most `budget_windows` windows of
+// samples (0: no limit), otherwise that many windows' worth in stretches of
+// kSupportPieceWindows windows (at the default window about one insertion
+// of the simulator's) spread evenly over each input, the inputs taking
+// their share by length. Each stretch is scored like an input of its own.
+std::vector<std::span<const PoseMatrix>> support_stretches(
+    const std::vector<std::vector<PoseMatrix>>& poses, std::size_t window,
+    std::size_t budget_windows) {
+  std::size_t total = 0;
+  for (const auto& p : poses) total += p.size();
+  std::vector<std::span<const PoseMatrix>> out;
+  const std::size_t budget = budget_windows * std::max<std::size_t>(window, 1);
+  const std::size_t piece =
+      std::min(kSupportPieceWindows * std::max<std::size_t>(window, 1), budget);
+  if (budget_windows == 0 || total <= budget || piece == 0) {
+    for (const auto& p : poses) out.emplace_back(p);
+    return out;
+  }
+  const double pieces = static_cast<double>(budget / piece);
+  for (const auto& p : poses) {
+    const std::size_t n = p.size();
+    const auto share = static_cast<std::size_t>(
+        std::llround(pieces * static_cast<double>(n) / static_cast<double>(total)));
+    const std::size_t count = std::max<std::size_t>(share, 1);
+    if (count * piece >= n) {
+      out.emplace_back(p);
+      continue;
+    }
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::size_t first = count == 1 ? (n - piece) / 2 : j * (n - piece) / (count - 1);
+      out.emplace_back(p.data() + first, piece);
+    }
+  }
+  return out;
+}
+
 std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
                                          const std::vector<std::vector<PoseMatrix>>& poses,
-                                         const PoseNoise& noise) {
+                                         const PoseNoise& noise, std::size_t& support_samples) {
   std::vector<FixedValues> fixed(setup.states.size());
   std::size_t total = 0;
   for (const auto& p : poses) total += p.size();
@@ -142,11 +181,14 @@ std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
       }
     }
   }
+  const auto stretches = support_stretches(poses, W, setup.proposal_support_windows);
+  support_samples = 0;
+  for (const auto& stretch : stretches) support_samples += stretch.size();
   parallel_for(proposals.size(), setup.estimation.threads, [&](std::size_t j) {
     Proposal& p = proposals[j];
-    for (const auto& input : poses)
+    for (const auto& stretch : stretches)
       for (double v :
-           likelihood_scores(setup.states[p.state], input, p.values, noise, setup.scores).score)
+           likelihood_scores(setup.states[p.state], stretch, p.values, noise, setup.scores).score)
         p.support += std::max(v, 0.0);
   });
   std::vector<double> best(setup.states.size(), 0.0);
@@ -191,6 +233,7 @@ SegmentationSetup segmentation_setup(const TaskConfig& task, std::vector<StateMo
   setup.method = s.method;
   setup.boundaries = s.boundaries;
   setup.max_iterations = s.max_iterations;
+  setup.proposal_support_windows = s.proposal_support_windows;
   if (task.noise) setup.noise = PoseNoise{task.noise->position_std, task.noise->orientation_std, 0};
   setup.estimation = std::move(estimation);
   return setup;
@@ -207,7 +250,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   inner.window = 0;  // per-window estimates only for the final report
 
   std::vector<FixedValues> fixed(S);
-  if (!paper) fixed = initial_globals(setup, poses, out.noise);
+  if (!paper) fixed = initial_globals(setup, poses, out.noise, out.proposal_support_samples);
   std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
   std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
   std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices

@@ -171,7 +171,8 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
                                                 "residual_cap",
                                                 "lift_off_cost",
                                                 "boundaries",
-                                                "max_iterations"};
+                                                "max_iterations",
+                                                "proposal_support_windows"};
   std::map<std::string, std::size_t> line_of;
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
     line_of[e.key] = e.line;
@@ -204,6 +205,8 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
         out.boundaries = static_cast<BoundaryRule>(*i);
     } else if (e.key == "max_iterations") {
       if (auto n = read_count(ctx, e, 1, "must be at least 1")) out.max_iterations = *n;
+    } else if (e.key == "proposal_support_windows") {
+      if (auto n = read_count(ctx, e, 0, "must be at least 0")) out.proposal_support_windows = *n;
     } else if (e.key == "window") {
       // One sample cannot be fitted and leaves no residual to judge.
       if (auto n = read_count(ctx, e, 2, "a window needs at least 2 samples")) out.window = *n;

@@ -106,6 +106,30 @@ TEST(Automatic, ThreeInsertionsInOneLog) {
   }
 }
 
+// The start's proposals scored over stretches of a long log (two of 20
+// windows here, a quarter of the log) instead of all of it: the loop
+// reaches the same answer, and the summary says how many samples chose it.
+TEST(Automatic, TheStartChosenOnStretchesOfALongLogGivesTheSameAnswer) {
+  sim::SimConfig c = noisy(2);
+  c.insertions = 5;
+  const auto sim = sim::simulate(c);
+  TaskConfig whole = example_task(), part = example_task();
+  whole.segmentation.proposal_support_windows = 0;
+  part.segmentation.proposal_support_windows = 40;
+  const AutoRun a = run({sim}, whole), b = run({sim}, part);
+  const std::size_t samples = sim.trajectory.labels.size();
+  EXPECT_EQ(a.outcome.proposal_support_samples, samples);
+  EXPECT_EQ(b.outcome.proposal_support_samples, 2u * 20u * 30u);
+  EXPECT_EQ(b.outcome.states, a.outcome.states);
+  EXPECT_GE(b.agreement.fraction_over(kContact), 0.97);
+  for (const auto& [name, p] : a.outcome.estimate.parameters) {
+    const auto it = b.outcome.estimate.parameters.find(name);
+    ASSERT_NE(it, b.outcome.estimate.parameters.end()) << name;
+    EXPECT_NEAR(it->second.value, p.value, 1e-9 * std::abs(p.value)) << name;
+    EXPECT_NEAR(it->second.std, p.std, 1e-9 * p.std) << name;
+  }
+}
+
 TEST(Automatic, ThreeTrialsAsThreeInputs) {
   std::vector<sim::SimResult> trials;
   for (int k = 0; k < 3; ++k) {

@@ -34,6 +34,9 @@ struct SegmentationSetup {
   /// likeliest sequences; the paper method keeps the likeliest sequence's.
   BoundaryRule boundaries = BoundaryRule::posterior_median;
   std::size_t max_iterations = 10;
+  /// The start's support is summed over at most this many windows of
+  /// samples (SegmentationSettings::proposal_support_windows); 0: all.
+  std::size_t proposal_support_windows = 200;
   std::optional<PoseNoise> noise;  ///< configured; estimated from the data when absent
   EstimationOptions estimation;    ///< for the estimates inside the loop and the final one;
                                    ///< its `threads` also run the scoring
@@ -73,6 +76,8 @@ struct SegmentationOutcome {
   BoundaryRule boundaries = BoundaryRule::most_likely;
   PoseNoise noise;
   bool noise_estimated = false;
+  /// The samples the start's proposals were scored over, of all the inputs'.
+  std::size_t proposal_support_samples = 0;
   EstimationResult estimate;  ///< two-pass estimate on the final segmentation
 };
 

@@ -127,6 +127,12 @@ struct SegmentationSettings {
   /// Likelihood method: where a change of state goes (`boundaries`).
   BoundaryRule boundaries = BoundaryRule::posterior_median;
   std::size_t max_iterations = 10;  ///< segmentation-estimation rounds, >= 1
+  /// Likelihood method: the loop's start is the proposal of global values
+  /// with the most support, summed over at most this many windows' worth of
+  /// samples (in stretches spread evenly over the inputs); 0: the whole log.
+  /// Each proposal is scored on its own, so over a long log this scoring
+  /// was most of the run (docs/segmentation.md, "The start").
+  std::size_t proposal_support_windows = 200;
 };
 
 /// The pose noise, when known (otherwise it is estimated from the data).
