@@ -320,7 +320,11 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
                                   ? ceres::SPARSE_NORMAL_CHOLESKY
                                   : ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = 1e-16;
+  // A cost change of 1e-12 relative is far below what the estimate's std
+  // can tell (the cost is chi^2 / 2 ~ residuals / 2); at 1e-16 a large
+  // problem went on for 20 more iterations of rounding-level steps (RESULT
+  // the same to 1e-11 std, docs/performance.md, "The 10-minute log").
+  solver.function_tolerance = 1e-12;
   solver.gradient_tolerance = 1e-16;
   solver.parameter_tolerance = 1e-16;
   solver.num_threads = 1;
