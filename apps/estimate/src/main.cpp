@@ -380,7 +380,19 @@ int main(int argc, char** argv) {
                   << vm["config"].as<std::string>() << "'\n";
         return app::kUsageError;
       }
-      po::store(po::parse_config_file(in, desc), vm);
+      try {
+        po::store(po::parse_config_file(in, desc), vm);
+      } catch (const po::error& e) {
+        // A task network given as --config reads as a bad option file.
+        const std::string file = vm["config"].as<std::string>();
+        const bool yaml = file.ends_with(".yaml") || file.ends_with(".yml");
+        std::cerr << "contactid-estimate: --config file '" << file << "': " << e.what()
+                  << (yaml ? "; --config takes option=value lines, a task network is given "
+                             "with --task"
+                           : "")
+                  << " (see --help)\n";
+        return app::kUsageError;
+      }
     }
     po::notify(vm);
     if (vm.count("help")) {

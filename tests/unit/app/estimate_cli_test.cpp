@@ -154,6 +154,13 @@ TEST(EstimateCli, MissingOptionsAreAUsageError) {
   EXPECT_NE(r.out.find("missing --input --output"), std::string::npos) << r.out;
 }
 
+TEST(EstimateCli, ATaskGivenAsAnOptionFileSaysToUseTask) {
+  const CliRun r = run_cli("--config " + kExample + "/task.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--config file '" + kExample + "/task.yaml'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("a task network is given with --task"), std::string::npos) << r.out;
+}
+
 TEST(EstimateCli, AThreadCountOutOfRangeIsAUsageError) {
   for (const char* bad : {"-1", "257"}) {
     const CliRun r = run_cli("--task " + kExample + "/task.yaml --input " + kExample +
