@@ -67,6 +67,8 @@ estimation:                     # estimates over whole segments, once they are k
     enabled: true               # false: the two-pass estimate only (docs/estimation.md, "Joint refinement")
     huber_scale: 3.0            # noise stds per sample where the Huber loss turns linear; 0: plain least squares
     max_iterations: 100         # Ceres iterations
+    boundary_margin_seconds: 0.1 # left out at each end of a segment that meets another: near a
+                                # change of state the contact is uncertain (docs/accuracy.md); 0: none
     misfit_limit: 4.0           # chi2/dof beyond which the contact models do not fit the data (a warning)
     instruments: true           # correct the least squares with the neighbours' rows as instruments
                                 # (consistent under weak excitation; docs/accuracy.md)

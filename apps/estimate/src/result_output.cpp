@@ -245,6 +245,7 @@ json refinement_json(const RefinementReport& report, const EstimationResult& two
   j["iterations"] = r.iterations;
   if (r.tilt_rounds > 0) j["tilt_rounds"] = r.tilt_rounds;
   j["samples"] = r.samples;
+  j["boundary_samples_left_out"] = r.boundary_samples_left_out;
   j["residuals"] = r.residuals;
   j["unknowns"] = r.unknowns;
   j["chi2"] = json_number(r.chi2);
@@ -283,11 +284,16 @@ void print_refinement_summary(std::ostream& out, const RefinementReport& report,
     return;
   }
   char line[320];
+  const std::string left_out = r.boundary_samples_left_out > 0
+                                   ? " (" + std::to_string(r.boundary_samples_left_out) +
+                                         " near the changes of state left out)"
+                                   : "";
   std::snprintf(line, sizeof line,
-                "joint refinement (%zu samples, %zu unknowns, %d iterations%s; chi2/dof %.3g, "
+                "joint refinement (%zu samples%s, %zu unknowns, %d iterations%s; chi2/dof %.3g, "
                 "std scale %.3g, condition number %.3g):\n",
-                r.samples, r.unknowns, r.iterations, r.converged ? "" : ", NOT converged",
-                r.dof > 0 ? r.chi2 / r.dof : 0.0, r.std_scale, r.condition_number);
+                r.samples, left_out.c_str(), r.unknowns, r.iterations,
+                r.converged ? "" : ", NOT converged", r.dof > 0 ? r.chi2 / r.dof : 0.0, r.std_scale,
+                r.condition_number);
   out << line;
   if (!r.exact_states.empty()) {
     out << "  by the contacts' exact conditions:";

@@ -60,6 +60,7 @@ RefinementOptions refinement_options(const TaskConfig& task) {
   o.huber_scale = task.estimation.refinement.huber_scale;
   o.misfit_limit = task.estimation.refinement.misfit_limit;
   o.max_iterations = task.estimation.refinement.max_iterations;
+  o.boundary_margin = task.estimation.refinement.boundary_margin_seconds;
   o.exact_conditions = task.estimation.refinement.exact_conditions;
   o.instruments = task.estimation.refinement.instruments;
   o.grasp_tilt = task.estimation.refinement.grasp_tilt;

@@ -141,7 +141,7 @@ void add_exact_state(const StateModel& state, const StateEstimate& est,
                      const std::vector<std::vector<PoseMatrix>>& poses,
                      const EstimationResult& start, const PoseCovarianceAt& noise,
                      const TiltModel& tilt, const std::array<std::size_t, kTiltAngles>& tilt_block,
-                     Builder& builder, Problem& problem) {
+                     double margin, Builder& builder, Problem& problem) {
   ExactSample model;
   model.state = &state;
   for (const BoundContact& contact : state.contacts) {
@@ -171,7 +171,9 @@ void add_exact_state(const StateModel& state, const StateEstimate& est,
   for (const std::size_t index : est.segments) {
     const Segment& seg = start.segments[index];
     const auto& input = poses.at(seg.input);
-    for (std::size_t i = seg.first; i <= seg.last && i < input.size(); ++i) {
+    const auto [first, last] = samples_within_margin(seg, input, margin);
+    problem.boundary_samples_left_out += seg.size() - (last + 1 - first);
+    for (std::size_t i = first; i <= last; ++i) {
       ExactSample sample = model;
       sample.pose = input[i];
       sample.weight_pose = neighbour_pose(input, i);
@@ -183,6 +185,23 @@ void add_exact_state(const StateModel& state, const StateEstimate& est,
 }
 
 }  // namespace
+
+std::pair<std::size_t, std::size_t> samples_within_margin(const Segment& segment,
+                                                          const std::vector<PoseMatrix>& input,
+                                                          double margin) {
+  if (input.empty() || segment.first >= input.size()) return {1, 0};
+  std::size_t first = segment.first, last = std::min(segment.last, input.size() - 1);
+  if (!(margin > 0.0) || last == first) return {first, last};
+  const double begin = input[first].t, end = input[last].t;
+  // A nanosecond's slack, so that 0.1 s at 1 kHz is 100 samples whatever
+  // the rounding of the sample times.
+  const double cut = std::min(margin, 0.25 * (end - begin)) - 1e-9;
+  if (segment.first > 0)
+    while (first < last && input[first].t < begin + cut) ++first;
+  if (segment.last + 1 < input.size())
+    while (last > first && input[last].t > end - cut) --last;
+  return {first, last};
+}
 
 Problem build_problem(const std::vector<StateModel>& states,
                       const std::vector<std::vector<PoseMatrix>>& poses,
@@ -216,7 +235,8 @@ Problem build_problem(const std::vector<StateModel>& states,
     if (options.exact_conditions) {
       const std::string why = exact_trouble(state, start, options, problem.circle);
       if (why.empty()) {
-        add_exact_state(state, *est, poses, start, noise, tilt, tilt_block, builder, problem);
+        add_exact_state(state, *est, poses, start, noise, tilt, tilt_block, options.boundary_margin,
+                        builder, problem);
         problem.states.push_back(state.name);
         problem.exact_states.push_back(state.name);
         continue;
@@ -275,7 +295,9 @@ Problem build_problem(const std::vector<StateModel>& states,
       }
       problem.segments.push_back({&state, y});
       const auto& input = poses.at(seg.input);
-      for (std::size_t i = seg.first; i <= seg.last && i < input.size(); ++i) {
+      const auto [first, last] = samples_within_margin(seg, input, options.boundary_margin);
+      problem.boundary_samples_left_out += seg.size() - (last + 1 - first);
+      for (std::size_t i = first; i <= last; ++i) {
         const PoseMatrix pose = tilted_pose(input[i], tilt.angles, tilt.pivot);
         PoseSensitiveRows rows = pose_sensitive_rows(state, pose);
         if (!rows.valid) continue;

@@ -96,7 +96,16 @@ struct Problem {
   std::vector<std::string> exact_states;  ///< those of `states` with ExactSamples
   std::vector<std::string> notes;
   bool circle = false;  ///< the labelled points lie on the circle
+  /// Samples of the segments taken part left out by the boundary margin.
+  std::size_t boundary_samples_left_out = 0;
 };
+
+/// The first and last sample of `segment` that the refinement uses: all of
+/// it, less `margin` seconds at each end where another segment of the same
+/// input meets it, and at most a quarter of its duration per end.
+std::pair<std::size_t, std::size_t> samples_within_margin(const Segment& segment,
+                                                          const std::vector<PoseMatrix>& input,
+                                                          double margin);
 
 /// Builds the problem; empty `samples` and `exact` mean nothing to refine
 /// (notes say why). The rows are those of the poses turned by `tilt` (tilt_model.hpp);

@@ -300,6 +300,7 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
     result.residuals += static_cast<std::size_t>(e.residuals);
   }
   result.samples = problem.samples.size() + problem.exact.size();
+  result.boundary_samples_left_out = problem.boundary_samples_left_out;
   result.unknowns = problem.blocks.size();
 
   // A direction the data does not excite would let the solver wander along

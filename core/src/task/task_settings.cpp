@@ -72,9 +72,9 @@ void read_circle_fit(Context& ctx, const Entry& section, EstimationSettings& out
 
 void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out) {
   static const std::vector<std::string> keys = {
-      "enabled",     "huber_scale",      "max_iterations",      "misfit_limit",
-      "instruments", "exact_conditions", "grasp_tilt",          "environment_tilt",
-      "tilt_pivot",  "tilt_search_deg",  "tilt_search_step_deg"};
+      "enabled",     "huber_scale",      "max_iterations",       "misfit_limit",
+      "instruments", "exact_conditions", "grasp_tilt",           "environment_tilt",
+      "tilt_pivot",  "tilt_search_deg",  "tilt_search_step_deg", "boundary_margin_seconds"};
   for (const Entry& e : read_map(ctx, section.value, section.line, section.path, keys)) {
     if (e.key == "enabled") {
       if (auto b = read_bool(ctx, e.value, e.line, e.path)) out.enabled = *b;
@@ -105,6 +105,11 @@ void read_refinement(Context& ctx, const Entry& section, RefinementSettings& out
               ctx, e, [](double x) { return x >= 0.05 && x <= 10.0; },
               "must be from 0.05 to 10 degrees"))
         out.tilt_search_step_deg = *v;
+    } else if (e.key == "boundary_margin_seconds") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 0.0 && x <= 60.0; },
+              "must be from 0 (no margin) to 60 seconds"))
+        out.boundary_margin_seconds = *v;
     } else if (e.key == "huber_scale") {
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x >= 0.0; },

@@ -199,6 +199,10 @@ TEST(RefinementCli, AutomaticSegmentationIsRefinedWithItsNoise) {
   EXPECT_EQ(ref["noise"]["source"], "estimated");
   EXPECT_EQ(ref["parameters"].size(), std::size(kParameters)) << ref.dump(2);
   EXPECT_NE(r.out.find("joint refinement ("), std::string::npos) << r.out;
+  // The example's 0.1 s at each inner end of its contact segments: three
+  // insertions of c1, c2, c23 at 50 Hz, 5 samples at each of 6 ends.
+  EXPECT_EQ(ref["boundary_samples_left_out"].get<std::size_t>(), 3u * 6u * 5u) << ref.dump(2);
+  EXPECT_NE(r.out.find(" (90 near the changes of state left out)"), std::string::npos) << r.out;
 }
 
 TEST(RefinementCli, TheTasksNoiseBlockWeightsTheLabelledRun) {

@@ -100,7 +100,15 @@ TEST(RefineConditions, NoisyOneHeadingPlacesTheHoleWithinItsStd) {
     const RefinedParameter& rows_r = rows.parameters.at("peg_radius");
     EXPECT_GT(std::abs(rows_r.value - truth(sim, "peg_radius")) / rows_r.std, 4.0)
         << "seed " << seed << ": the rows are not biased on these data";
-    EXPECT_FALSE(rows.parameters.count("hole_center_y")) << "seed " << seed;
+    // Nor do they place the hole across the approach: the circle is left out
+    // (condition number above the limit), or, on a seed or two near the
+    // limit, kept with a std of millimetres (seed 7: 2.9 mm with the
+    // boundary margin).
+    if (rows.parameters.count("hole_center_y")) {
+      EXPECT_GT(rows.parameters.at("hole_center_y").std,
+                30.0 * r.parameters.at("hole_center_y").std)
+          << "seed " << seed;
+    }
   }
   if (kSanitizedBuild) return;
   for (const auto& [name, sq] : sum_sq) EXPECT_LT(std::sqrt(sq / seeds), 1.45) << name;
@@ -159,12 +167,14 @@ TEST(RefineConditions, AC4SegmentTakesPartByItsExactConditionAlone) {
   for (const auto& name : peg_parameters())
     EXPECT_NEAR(r.parameters.at(name).value, truth(sim, name), 1e-9) << name;
   // Its samples are in the problem, one residual each: all but the first
-  // two, whose weights come from the poses their neighbours predict, across
-  // the jump from the simulated free motion to the built path (where the
-  // tip rim does not cross the surface).
+  // five, the boundary margin's 0.1 s after the change from free (among
+  // them the two whose weights come from the poses their neighbours
+  // predict, across the jump from the simulated free motion to the built
+  // path, where the tip rim does not cross the surface).
   const RefinementResult without =
       refine(tangent_states(), {poses}, start, small_noise(), exact_options());
-  EXPECT_EQ(r.residuals, without.residuals + 58);
+  EXPECT_EQ(r.residuals, without.residuals + 55);
+  EXPECT_EQ(r.boundary_samples_left_out, without.boundary_samples_left_out + 5);
 }
 
 }  // namespace

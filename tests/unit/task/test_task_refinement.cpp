@@ -28,6 +28,7 @@ constexpr const char* kEnvironmentTilt = "    environment_tilt: false";
 constexpr const char* kPivot = "    tilt_pivot: [hole_center_x, hole_center_y, surface_height]";
 constexpr const char* kSearch = "    tilt_search_deg: 0";
 constexpr const char* kSearchStep = "    tilt_search_step_deg: 1";
+constexpr const char* kMargin = "    boundary_margin_seconds: 0.1";
 
 /// The example without its refinement block (the defaults apply).
 std::string without_refinement_block() {
@@ -40,6 +41,7 @@ std::string without_refinement_block() {
 TEST(TaskRefinement, DefaultsWhenTheBlockIsAbsent) {
   const TaskConfig c = parse_task_config(without_refinement_block(), "x.yaml");
   EXPECT_TRUE(c.estimation.refinement.enabled);
+  EXPECT_EQ(c.estimation.refinement.boundary_margin_seconds, 0.1);
   EXPECT_EQ(c.estimation.refinement.huber_scale, 3.0);
   EXPECT_EQ(c.estimation.refinement.max_iterations, 100);
 }
@@ -55,7 +57,10 @@ TEST(TaskRefinement, ValuesAreReadWithTheirLines) {
   std::string text = replaced(example_text(), kEnabled, "    enabled: false");
   text = replaced(text, kHuber, "    huber_scale: 0");
   text = replaced(text, kIterations, "    max_iterations: 1");
+  text = replaced(text, kMargin, "    boundary_margin_seconds: 0");
   const TaskConfig c = parse_task_config(text, "x.yaml");
+  EXPECT_EQ(c.estimation.refinement.boundary_margin_seconds, 0.0);  // boundary: no margin
+  EXPECT_EQ(refinement_options(c).boundary_margin, 0.0);
   EXPECT_FALSE(c.estimation.refinement.enabled);
   EXPECT_EQ(c.estimation.refinement.huber_scale, 0.0);  // boundary: plain least squares
   EXPECT_EQ(c.estimation.refinement.max_iterations, 1);
@@ -116,7 +121,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "'max_iterations'? (allowed: enabled, huber_scale, max_iterations, "
                  "misfit_limit, instruments, exact_conditions, grasp_tilt, environment_tilt, "
                  "tilt_pivot, "
-                 "tilt_search_deg, tilt_search_step_deg)"},
+                 "tilt_search_deg, tilt_search_step_deg, boundary_margin_seconds)"},
+        BadValue{kMargin, "    boundary_margin_seconds: -0.1",
+                 "estimation.refinement.boundary_margin_seconds: must be from 0 (no margin) to "
+                 "60 seconds (got -0.1)"},
+        BadValue{kMargin, "    boundary_margin_seconds: .inf",
+                 "estimation.refinement.boundary_margin_seconds: expected a finite number"},
         BadValue{kSearch, "    tilt_search_deg: 12",
                  "estimation.refinement.tilt_search_deg: must be from 0 (no search) to 10 "
                  "degrees (got 12)"},

@@ -66,6 +66,16 @@ struct RefinementOptions {
   /// std); the stds are its sandwich. Not with exact conditions or free
   /// tilts (those refine by least squares, with a note).
   bool instruments = true;
+  /// Seconds left out at each end of a segment where it meets the next or
+  /// the previous one of the same input (0: none). A change of state is
+  /// found where the new state's evidence overtakes the old one's, which,
+  /// when the motion starts or ends at rest, is some tens of milliseconds
+  /// off the physical change: the samples between are near the old contact
+  /// but not in it. Each moves the estimate by little, but their number
+  /// grows with the log, and at 1 kHz over minutes they bias it by several
+  /// std (docs/accuracy.md, "Samples near the changes of state"). At most a
+  /// quarter of a segment's duration goes at each end.
+  double boundary_margin = 0.1;
   /// Plausibility bounds by name (as EstimationOptions::bounds): a state of
   /// the start outside them does not take part.
   std::map<std::string, std::pair<double, double>> bounds;
@@ -109,6 +119,8 @@ struct RefinementResult {
   /// Those of `states` refined by their exact conditions (the others by rows).
   std::vector<std::string> exact_states;
   std::size_t samples = 0, residuals = 0, unknowns = 0;
+  /// Samples of the refined states' segments left out by boundary_margin.
+  std::size_t boundary_samples_left_out = 0;
   int iterations = 0;
   /// Sum of squared whitened residuals at the solution (no loss) and its
   /// degrees of freedom; when chi2 is beyond its 3-sigma range the noise

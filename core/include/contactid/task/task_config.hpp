@@ -165,8 +165,11 @@ struct CircleFitSpec {
 /// two-pass estimate (contactid/refine/refinement.hpp, docs/estimation.md).
 struct RefinementSettings {
   bool enabled = true;
-  double huber_scale = 3.0;   ///< noise stds per sample, >= 0; 0: plain least squares
-  int max_iterations = 100;   ///< Ceres iterations, >= 1
+  double huber_scale = 3.0;  ///< noise stds per sample, >= 0; 0: plain least squares
+  int max_iterations = 100;  ///< Ceres iterations, >= 1
+  /// Seconds left out at each end of a segment that meets another one
+  /// (RefinementOptions::boundary_margin), >= 0.
+  double boundary_margin_seconds = 0.1;
   double misfit_limit = 4.0;  ///< chi2/dof beyond which the models do not fit, > 1
   /// Refine by the contacts' exact conditions where every contact of a
   /// state has one (RefinementOptions::exact_conditions).
