@@ -3,6 +3,8 @@
 // documented code instead of crashing, and write no result.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "cli_run.hpp"
 #include "contactid/registry.hpp"
 
@@ -40,6 +42,9 @@ struct RunTimeFault {
   std::string fault;
   std::string message;  ///< must appear in the estimator's output
 };
+
+// The parameter as ctest lists it: the fault's name, not the struct's bytes.
+void PrintTo(const RunTimeFault& c, std::ostream* out) { *out << c.fault; }
 
 class FaultAtRunTime : public ::testing::TestWithParam<RunTimeFault> {};
 
@@ -83,6 +88,8 @@ struct LoadFault {
   std::string fault;
   std::string refusal;  ///< must appear in the registry's reason
 };
+
+void PrintTo(const LoadFault& c, std::ostream* out) { *out << c.fault; }
 
 class FaultAtLoad : public ::testing::TestWithParam<LoadFault> {};
 

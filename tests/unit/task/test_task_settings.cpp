@@ -2,6 +2,8 @@
 // estimation:, each reported with its line and the violated rule.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "task_test_util.hpp"
 
 namespace contactid {
@@ -17,6 +19,9 @@ struct BadValue {
   const char* changed;   // the same line with a bad value
   const char* reason;    // what the message must say, after "file:line: "
 };
+
+// The parameter as ctest lists it: the changed line, not the struct's bytes.
+void PrintTo(const BadValue& c, std::ostream* out) { *out << c.changed; }
 
 class TaskSettingsBadValue : public testing::TestWithParam<BadValue> {};
 

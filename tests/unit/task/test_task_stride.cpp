@@ -3,6 +3,8 @@
 // other durations are.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/task/sample_durations.hpp"
 #include "task_test_util.hpp"
@@ -76,6 +78,10 @@ struct BadStride {
   const char* line;    // replaces the example's commented-out stride line
   const char* reason;  // what the message must say, after "file:line: "
 };
+
+// The test's name in ctest: the changed line, not the struct's bytes (its
+// pointers differ from build to build).
+void PrintTo(const BadStride& c, std::ostream* out) { *out << c.line; }
 
 class TaskStrideBadValue : public testing::TestWithParam<BadStride> {};
 
