@@ -8,6 +8,7 @@
 #include "contactid/segment/state_rows.hpp"
 #include "exact_sample.hpp"
 #include "neighbour_pose.hpp"
+#include "noise_moments.hpp"
 #include "refine_problem.hpp"
 
 namespace contactid::refinement {
@@ -203,6 +204,25 @@ std::pair<std::size_t, std::size_t> samples_within_margin(const Segment& segment
   return {first, last};
 }
 
+Eigen::MatrixXd curvature_covariance(const StateModel& state, const StateColumns& columns,
+                                     const PoseMatrix& pose,
+                                     const Eigen::Matrix<double, 6, 6>& factor,
+                                     const Eigen::VectorXd& y, std::vector<ContactRows>& scratch) {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  const NoisyFunction residual = [&](const Eigen::Matrix<double, 6, 1>& u, Eigen::VectorXd& r) {
+    rows_at_pose(state, columns, moved_along(pose, factor * u), scratch, A, b);
+    if (A.rows() == 0 || A.cols() != y.size()) return false;
+    r = b - A * y;
+    return true;
+  };
+  std::array<bool, 6> moves{};
+  for (int k = 0; k < 6; ++k) moves[static_cast<std::size_t>(k)] = factor.col(k).norm() > 0.0;
+  NoiseMoments moments;
+  if (!noise_moments(residual, moves, kNoiseMomentStep, moments)) return {};
+  return moments.second_order;
+}
+
 Problem build_problem(const std::vector<StateModel>& states,
                       const std::vector<std::vector<PoseMatrix>>& poses,
                       const EstimationResult& start, const PoseCovarianceAt& noise,
@@ -264,6 +284,8 @@ Problem build_problem(const std::vector<StateModel>& states,
                          builder.global(layout.globals[g], sol.x(static_cast<Eigen::Index>(g))), 0,
                          0});
     problem.states.push_back(state.name);
+    const StateColumns columns = state_columns(state);
+    std::vector<ContactRows> scratch;
 
     for (std::size_t s = 0; s < est->segments.size(); ++s) {
       const Segment& seg = start.segments[est->segments[s]];
@@ -294,6 +316,9 @@ Problem build_problem(const std::vector<StateModel>& states,
                      is_y ? cy : cx, radius});
       }
       problem.segments.push_back({&state, y});
+      std::vector<double> start_values;
+      for (const Block& block : problem.blocks) start_values.push_back(block.value);
+      const Eigen::VectorXd y_start = assemble_y(y, start_values);
       const auto& input = poses.at(seg.input);
       const auto [first, last] = samples_within_margin(seg, input, options.boundary_margin);
       problem.boundary_samples_left_out += seg.size() - (last + 1 - first);
@@ -332,6 +357,9 @@ Problem build_problem(const std::vector<StateModel>& states,
             sample.db[j] += f * at_weight_pose.db[k];
           }
         }
+        sample.curvature =
+            curvature_covariance(state, columns, weight_pose, factor, y_start, scratch);
+        if (sample.curvature.size() == 0) continue;
         sample.y = y;
         problem.samples.push_back(std::move(sample));
       }

@@ -18,6 +18,7 @@ Eigen::MatrixXd residual_factor(const SampleRows& s, const Eigen::VectorXd& y) {
   Eigen::MatrixXd D(s.A.rows(), 6);
   for (std::size_t k = 0; k < 6; ++k) D.col(static_cast<Eigen::Index>(k)) = s.db[k] - s.dA[k] * y;
   Eigen::MatrixXd C = D * D.transpose();
+  if (s.curvature.size() != 0) C += s.curvature;
   C.diagonal() *= 1.0 + kCovarianceFloor;
   return Eigen::LLT<Eigen::MatrixXd>(C).matrixL();
 }

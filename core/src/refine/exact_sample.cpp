@@ -4,15 +4,11 @@
 #include <cmath>
 
 #include "contactid/segment/state_rows.hpp"
+#include "noise_moments.hpp"
 #include "whitened_residual.hpp"
 
 namespace contactid::refinement {
 namespace {
-
-// Steps along the pose noise's factor columns, in noise stds: small against
-// the scale on which the conditions bend, large enough that second
-// differences of values ~0.3 m keep rounding near 1e-14 m.
-constexpr double kNoiseStep = 0.1;
 
 // The pose the rigid conditions see: the sample's, turned by the angles,
 // the free ones from the blocks.
@@ -78,53 +74,22 @@ bool whitened_exact_jacobian(const ExactSample& s, const TiltModel& tilt, const 
 
 bool refresh_exact_weights(ExactSample& s, const TiltModel& tilt, const double* v) {
   const Eigen::Index m = s.residuals;
-  using Residuals = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSampleRows, 1>;
   // r at the weight pose moved by F u, u in noise stds.
-  const auto at = [&](const Eigen::Matrix<double, 6, 1>& u, Residuals& r) {
+  const NoisyFunction at = [&](const Eigen::Matrix<double, 6, 1>& u, Eigen::VectorXd& r) {
     r.resize(m);
     return raw_residuals(s, turned(s, tilt, moved_along(s.weight_pose, s.factor * u), v), v,
                          r.data());
   };
-  Residuals base;
-  if (!at(Eigen::Matrix<double, 6, 1>::Zero(), base)) return false;
-  std::array<Residuals, 6> plus, minus;
   std::array<bool, 6> moves{};
-  for (int k = 0; k < 6; ++k) {
-    moves[k] = s.factor.col(k).norm() > 0.0;
-    if (!moves[k]) continue;
-    const Eigen::Matrix<double, 6, 1> u = kNoiseStep * Eigen::Matrix<double, 6, 1>::Unit(k);
-    if (!at(u, plus[k]) || !at(-u, minus[k])) return false;
-  }
-  // r(u) ~ r0 + G u + 1/2 u^T H u with u ~ N(0, I): mean r0 + 1/2 tr H,
-  // covariance G G^T + 1/2 sum_kl H_kl H_kl^T. The second-order part is not
-  // small beside the first where two contacts' residuals are nearly
-  // parallel (c23: the wedged peg's rim and wall contacts, correlation
-  // ~0.99), and where a contact point runs along a closely conforming rim.
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(m, m);
-  Eigen::VectorXd shift = Eigen::VectorXd::Zero(m);
-  std::array<Eigen::VectorXd, 6> diagonal;
-  for (int k = 0; k < 6; ++k) {
-    if (!moves[k]) continue;
-    const Eigen::VectorXd g = (plus[k] - minus[k]) / (2.0 * kNoiseStep);
-    diagonal[k] = (plus[k] - 2.0 * base + minus[k]) / (kNoiseStep * kNoiseStep);
-    C += g * g.transpose() + 0.5 * diagonal[k] * diagonal[k].transpose();
-    shift += 0.5 * diagonal[k];
-  }
-  Residuals pp, pm, mp, mm;
-  for (int k = 0; k < 6; ++k)
-    for (int l = k + 1; l < 6; ++l) {
-      if (!moves[k] || !moves[l]) continue;
-      const Eigen::Matrix<double, 6, 1> a = kNoiseStep * Eigen::Matrix<double, 6, 1>::Unit(k);
-      const Eigen::Matrix<double, 6, 1> b = kNoiseStep * Eigen::Matrix<double, 6, 1>::Unit(l);
-      if (!at(a + b, pp) || !at(a - b, pm) || !at(b - a, mp) || !at(-a - b, mm)) return false;
-      const Eigen::VectorXd h = (pp - pm - mp + mm) / (4.0 * kNoiseStep * kNoiseStep);
-      C += h * h.transpose();  // H_kl and H_lk
-    }
+  for (int k = 0; k < 6; ++k) moves[k] = s.factor.col(k).norm() > 0.0;
+  NoiseMoments moments;
+  if (!noise_moments(at, moves, kNoiseMomentStep, moments)) return false;
+  Eigen::MatrixXd C = moments.first_order + moments.second_order;
   C.diagonal() *= 1.0 + kCovarianceFloor;
   const Eigen::LLT<Eigen::MatrixXd> llt(C);
   if (llt.info() != Eigen::Success) return false;
   s.whitening = llt.matrixL().solve(Eigen::MatrixXd::Identity(m, m));
-  s.shift = shift;
+  s.shift = moments.shift;
   return true;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "contactid/refine/refinement.hpp"
+#include "contactid/segment/state_rows.hpp"
 #include "tilt_model.hpp"
 
 namespace contactid::refinement {
@@ -51,6 +52,11 @@ struct SampleRows {
   /// The instruments: A at the neighbours' pose (as the weights), which
   /// shares no noise with this sample (instrumented_solve.hpp).
   Eigen::MatrixXd Z;
+  /// What the rows' curvature in the pose adds to the residual's covariance
+  /// (noise_moments.hpp), at the weights' pose and the start's y; held there
+  /// (it is second order, and y moves by far less than its scale). Empty
+  /// where not computed.
+  Eigen::MatrixXd curvature;
 };
 
 /// One sample's exact conditions (ContactModel::exact_residual) over every
@@ -106,6 +112,15 @@ struct Problem {
 std::pair<std::size_t, std::size_t> samples_within_margin(const Segment& segment,
                                                           const std::vector<PoseMatrix>& input,
                                                           double margin);
+
+/// What the rows' curvature in the pose adds to the covariance of b - A y
+/// at `pose` under the pose noise F F^T (noise_moments.hpp: the second-order
+/// part), with `columns` = state_columns(state) and `scratch` the caller's;
+/// empty where the rows are undefined within a step.
+Eigen::MatrixXd curvature_covariance(const StateModel& state, const StateColumns& columns,
+                                     const PoseMatrix& pose,
+                                     const Eigen::Matrix<double, 6, 6>& factor,
+                                     const Eigen::VectorXd& y, std::vector<ContactRows>& scratch);
 
 /// Builds the problem; empty `samples` and `exact` mean nothing to refine
 /// (notes say why). The rows are those of the poses turned by `tilt` (tilt_model.hpp);

@@ -43,11 +43,12 @@ void whitened_residual(const SampleRows& s, const T* y, const T* tilt, T* out) {
       for (Eigen::Index j = 0; j < n; ++j) d[k][i] -= s.dA[k](i, j) * y[j];
     }
   }
-  // Cholesky of C = sum_k d_k d_k^T, row by row.
+  // Cholesky of C = sum_k d_k d_k^T + the curvature's part, row by row.
   for (Eigen::Index i = 0; i < m; ++i)
     for (Eigen::Index j = 0; j <= i; ++j) {
       T c = T(0.0);
       for (std::size_t k = 0; k < 6; ++k) c += d[k][i] * d[k][j];
+      if (s.curvature.size() != 0) c += T(s.curvature(i, j));
       if (i == j) c *= T(1.0 + kCovarianceFloor);
       for (Eigen::Index q = 0; q < j; ++q) c -= L[i][q] * L[j][q];
       L[i][j] = i == j ? sqrt(c) : c / L[j][j];

@@ -161,6 +161,11 @@ void contact_sensitivity(const BoundContact& contact, const PoseMatrix& pose,
   }
 }
 
+void rows_at_pose(const StateModel& state, const StateColumns& columns, const PoseMatrix& pose,
+                  std::vector<ContactRows>& scratch, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  rows_at(state, columns, pose, scratch, A, b);
+}
+
 StateColumns state_columns(const StateModel& state) {
   StateColumns out = column_indices(state);
   out.unknowns = state_layout(state, 1).names();

@@ -36,8 +36,6 @@ RefinementOptions exact_options() {
   return o;
 }
 
-PoseNoise small_noise() { return PoseNoise{1e-9, 1e-9 * 17.453292519943295, 0}; }
-
 TEST(RefineConditions, OnExactPosesOneHeadingRecoversEveryParameter) {
   const sim::SimResult sim = sim::simulate(one_heading(0.0, 0.0));
   EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());

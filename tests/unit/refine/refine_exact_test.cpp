@@ -11,20 +11,6 @@
 namespace contactid::test {
 namespace {
 
-sim::SimConfig exact_config(int insertions = 3) {
-  sim::SimConfig c;
-  c.position_noise = 0.0;
-  c.orientation_noise = 0.0;
-  c.insertions = insertions;
-  return c;
-}
-
-// On exact data the noise model only weights the rows, in the ratio of its
-// position to its orientation std. Its size matters through the rows' noise
-// shift (a correction of order so^2 for noise that is not there), which at
-// 1.7e-8 rad is ~1e-16 m.
-PoseNoise small_noise() { return PoseNoise{1e-9, 1e-9 * 17.453292519943295, 0}; }
-
 TEST(RefineExact, RecoversEveryParameterFromAStartThatIsOff) {
   const sim::SimResult sim = sim::simulate(exact_config());
   EstimationResult start = estimate_labelled({sim.trajectory}, labelled_options());

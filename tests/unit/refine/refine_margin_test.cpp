@@ -75,18 +75,11 @@ double worst_error(const RefinementResult& r, const sim::SimResult& sim) {
 }
 
 TEST(BoundaryMargin, WhatIsLeftIsExactAndCounted) {
-  sim::SimConfig c;
-  c.position_noise = 0.0;
-  c.orientation_noise = 0.0;
-  c.insertions = 3;
-  const sim::SimResult sim = sim::simulate(c);
+  const sim::SimResult sim = sim::simulate(exact_config(3));
   const EstimationResult start =
       with_late_c23_ends(estimate_labelled({sim.trajectory}, labelled_options()), 4);  // 80 ms
   const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
-  // On exact data the noise model only weights the rows (its ratio of
-  // position to orientation std is the default's); a small one keeps its
-  // second-order shift of the rows below rounding (refine_exact_test.cpp).
-  const PoseNoise noise{1e-9, 1e-9 * 17.453292519943295, 0};
+  const PoseNoise noise = small_noise();  // exact data: it only weights the rows
   RefinementOptions options = refinement_options();
   options.boundary_margin = 0.0;
   const RefinementResult all = refine(tangent_states(), poses, start, noise, options);

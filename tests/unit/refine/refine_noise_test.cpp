@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "build_budget.hpp"
@@ -118,9 +119,11 @@ TEST(RefineNoise, WeakExcitationAtTightClearanceIsNotBiased) {
   // the weighted least squares (over 30 CLI seeds: peg radius -149 um at a
   // std of 54, -2.8 std; docs/accuracy.md). The instruments remove it.
   // Bars (20 seeds): the instrumented peg radius is unbiased within 3
-  // standard errors of the mean of error / std and its RMS is no larger than
-  // the two-pass one; least squares on the same logs is more than 1.5 std
-  // off on average, so the case does excite the bias.
+  // standard errors of the mean of error / std (measured +0.03) and its RMS
+  // is no larger than the two-pass one (0.44 of it); least squares on the
+  // same logs is more than 0.7 std off on average (measured -1.07), so the
+  // case does excite the bias. Before the rows' curvature was in the weights
+  // (noise_moments.hpp) least squares was more than 1.5 std off here.
   const int seeds = for_this_build(20, 2);
   sim::SimConfig config;
   config.position_noise = 0.05e-3;
@@ -147,10 +150,14 @@ TEST(RefineNoise, WeakExcitationAtTightClearanceIsNotBiased) {
     two_pass_sq += e2 * e2;
     ++runs;
   }
+  std::printf(
+      "peg radius mean error / std: instrumented %+.2f, least squares %+.2f; RMS "
+      "instrumented / two-pass %.2f\n",
+      z_sum / runs, z_ls_sum / runs, std::sqrt(sq / two_pass_sq));
   if (kSanitizedBuild) return;
   EXPECT_LT(std::abs(z_sum / runs), 3.0 / std::sqrt(runs));
   EXPECT_LE(sq, two_pass_sq);
-  EXPECT_LT(z_ls_sum / runs, -1.5);
+  EXPECT_LT(z_ls_sum / runs, -0.7);
 }
 
 }  // namespace

@@ -1,14 +1,18 @@
 // The parts the refinement's weighting stands on: the pose predicted from a
 // sample's neighbours (independent of the sample's own noise), and the rows'
-// second-order shift under orientation noise, against a Monte Carlo mean.
+// second-order shift under orientation noise, against a Monte Carlo mean,
+// and the covariance their curvature adds, against a Monte Carlo second moment.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <random>
 
 #include "contactid/segment/state_rows.hpp"
 #include "neighbour_pose.hpp"
 #include "peg_support.hpp"
+#include "refine_problem.hpp"
+#include "refine_support.hpp"
 
 namespace contactid::test {
 namespace {
@@ -122,6 +126,77 @@ TEST(PoseNoiseShift, IsTheMonteCarloMeanOfTheRowsUnderTheNoise) {
     expect_shift_matches_monte_carlo(c2_tangent(), pose, *F);
     expect_shift_matches_monte_carlo(c23_tangent(), pose, *F);
   }
+}
+
+// Near upright, c23's rim and wall rows move alike under orientation noise,
+// and what tells them apart is the rows' curvature in the pose: with 5 um of
+// position noise and 0.05 deg of orientation noise the first-order covariance
+// alone makes E[e^T C^-1 e] per row 3.7 at 2 deg of tilt (measured). With
+// the curvature's part it is 1: Monte Carlo at the exact poses of an
+// uprighting, the rows' mean shift under the noise taken out as the
+// refinement takes it out.
+TEST(CurvatureCovariance, CompletesTheRowsCovarianceNearUpright) {
+  const sim::SimResult sim = sim::simulate(exact_config(1));
+  const EstimationResult est = estimate_labelled({sim.trajectory}, labelled_options());
+  const std::vector<PoseMatrix> poses = to_matrices(sim.trajectory);
+  const StateModel state = c23_tangent();
+  const StateEstimate* c23 = nullptr;
+  for (const StateEstimate& e : est.states)
+    if (e.state == "c23") c23 = &e;
+  ASSERT_NE(c23, nullptr);
+  const StateLayout layout = state_layout(state, c23->segments.size());
+  const Segment& segment = est.segments[c23->segments[0]];
+  Eigen::VectorXd y(static_cast<Eigen::Index>(layout.globals.size() + layout.locals.size()));
+  for (std::size_t g = 0; g < layout.globals.size(); ++g)
+    y(static_cast<Eigen::Index>(g)) = c23->solution.x(static_cast<Eigen::Index>(g));
+  for (std::size_t l = 0; l < layout.locals.size(); ++l)
+    y(static_cast<Eigen::Index>(layout.globals.size() + l)) =
+        c23->solution.x(static_cast<Eigen::Index>(layout.local_column(0, l)));
+  const double sp = 5e-6, so = 0.05 * sim::kDeg;
+  Eigen::Matrix<double, 6, 6> F = Eigen::Matrix<double, 6, 6>::Zero();
+  F.diagonal() << sp, sp, sp, so, so, so;
+  const StateColumns columns = state_columns(state);
+  std::vector<ContactRows> scratch;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int tested = 0;
+  for (std::size_t i = segment.first; i <= segment.last; i += 5) {
+    const PoseMatrix& pose = poses[i];
+    const double tilt = std::acos(std::min(1.0, std::abs(pose.R()(2, 2)))) / sim::kDeg;
+    if (tilt > 4.0) continue;
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    rows_at_pose(state, columns, pose, scratch, A, b);
+    const Eigen::VectorXd e0 = b - A * y;
+    const Eigen::MatrixXd first =
+        residual_covariance(state, pose, y, PoseNoise{sp, so, 0}, A.rows());
+    const Eigen::MatrixXd curvature =
+        refinement::curvature_covariance(state, columns, pose, F, y, scratch);
+    ASSERT_EQ(curvature.rows(), A.rows());
+    const RowNoiseShift shift = pose_noise_shift(state, pose, F);
+    ASSERT_TRUE(shift.valid);
+    const Eigen::VectorXd mean = shift.b - shift.A * y;
+    const Eigen::LLT<Eigen::MatrixXd> first_only(first), both(first + curvature);
+    constexpr int kDraws = 2000;
+    double q_first = 0.0, q_both = 0.0;
+    for (int d = 0; d < kDraws; ++d) {
+      Eigen::Matrix<double, 6, 1> z;
+      for (int a = 0; a < 6; ++a) z(a) = normal(rng);
+      rows_at_pose(state, columns, moved_along(pose, F * z), scratch, A, b);
+      const Eigen::VectorXd e = b - A * y - e0 - mean;
+      q_first += first_only.matrixL().solve(e).squaredNorm();
+      q_both += both.matrixL().solve(e).squaredNorm();
+    }
+    const double per_row = static_cast<double>(kDraws * e0.size());
+    SCOPED_TRACE(testing::Message() << "sample " << i << ", tilt " << tilt << " deg");
+    // The Monte Carlo error of each ratio is ~1.6%.
+    EXPECT_NEAR(q_both / per_row, 1.0, 0.08);
+    if (tilt < 3.0) {
+      EXPECT_GT(q_first / per_row, 1.8);
+    }
+    ++tested;
+  }
+  EXPECT_GE(tested, 5);
 }
 
 }  // namespace

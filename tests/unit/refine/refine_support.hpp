@@ -24,6 +24,21 @@ inline RefinementOptions refinement_options() {
   return o;
 }
 
+/// The default insertions (three unless said) with exact poses.
+inline sim::SimConfig exact_config(int insertions = 3) {
+  sim::SimConfig c;
+  c.position_noise = 0.0;
+  c.orientation_noise = 0.0;
+  c.insertions = insertions;
+  return c;
+}
+
+/// A noise model for exact data. There it only weights the rows, in the
+/// ratio of its position to its orientation std (the default's). Its size
+/// matters through the rows' noise shift (a correction of order so^2 for
+/// noise that is not there), which at 1.7e-8 rad is ~1e-16 m.
+inline PoseNoise small_noise() { return PoseNoise{1e-9, 1e-9 * 17.453292519943295, 0}; }
+
 /// The simulator's default noise (0.05 mm, 0.05 deg), as the noise model.
 inline PoseNoise default_noise() { return PoseNoise{0.05e-3, 0.05 * sim::kDeg, 0}; }
 

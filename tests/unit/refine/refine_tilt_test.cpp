@@ -98,7 +98,7 @@ TEST(RefineTilt, ExactDataGivesTheTiltsAndTheGeometry) {
   options.grasp_tilt = options.environment_tilt = true;
   options.tilt_pivot = {"hole_center_x", "hole_center_y", "surface_height"};
   // As RefineExact: a noise model that only weights the rows.
-  const PoseNoise noise{1e-9, 1e-9 * 17.453292519943295, 0};
+  const PoseNoise noise = small_noise();
   const RefinementResult r =
       refine(states, {to_matrices(tilted.trajectory)}, start, noise, options);
   ASSERT_TRUE(r.identifiable) << r.reason;

@@ -70,6 +70,13 @@ struct StateColumns {
 };
 StateColumns state_columns(const StateModel& state);
 
+/// A and b of `state` at one pose (no names, kinds, instruments or
+/// derivatives), with `columns` from state_columns(state) and `scratch` kept
+/// by the caller: for evaluating the rows at many poses. The same values as
+/// pose_sensitive_rows' rows.
+void rows_at_pose(const StateModel& state, const StateColumns& columns, const PoseMatrix& pose,
+                  std::vector<ContactRows>& scratch, Eigen::MatrixXd& A, Eigen::VectorXd& b);
+
 /// pose_sensitive_rows of a state from its contacts' sensitivities
 /// (contacts[c] for the state's contacts[c]), the same values; only A and b
 /// of out.rows are filled (no names, kinds or instruments), and `out` keeps
