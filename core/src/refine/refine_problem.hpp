@@ -108,7 +108,8 @@ struct Problem {
 
 /// The first and last sample of `segment` that the refinement uses: all of
 /// it, less `margin` seconds at each end where another segment of the same
-/// input meets it, and at most a quarter of its duration per end.
+/// input meets it, and at most a quarter of its duration per end. An empty
+/// range (first > last) for a segment outside the input.
 std::pair<std::size_t, std::size_t> samples_within_margin(const Segment& segment,
                                                           const std::vector<PoseMatrix>& input,
                                                           double margin);
