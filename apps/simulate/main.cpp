@@ -71,6 +71,7 @@ std::optional<std::vector<double>> number_list(const std::string& text) {
 struct DegreeOptions {
   double tilt, rocking, heading, heading_step, c1_heading, c2_heading, c23_start, end_tilt;
   double wobble, retreat_tilt, spin;
+  double c4_tilt, c4_rocking, c4_heading;
   double hole_tilt_x, hole_tilt_y, grasp_tilt_x, grasp_tilt_y;
 };
 
@@ -206,6 +207,26 @@ po::options_description describe(SimConfig& c, DegreeOptions& d, Cli& cli) {
       "retreat-tilt-deg", option_with_default(&d.retreat_tilt, c.retreat_tilt / kDeg),
       "start/end pose rotation off the first/last contact pose");
 
+  po::options_description probe(
+      "c4 probe before each insertion: the tip rim on the hole rim (off unless --c4-duration > 0)");
+  probe.add_options()("c4-duration", option_with_default(&c.c4_duration, c.c4_duration),
+                      "probe duration, s (0: none); free motion follows it")(
+      "c4-tilt-deg", option_with_default(&d.c4_tilt, c.c4_tilt / kDeg),
+      "mean tilt, away from the hole")(
+      "c4-rocking-deg", option_with_default(&d.c4_rocking, c.c4_rocking_amplitude / kDeg),
+      "tilt oscillation, one cycle")(
+      "c4-heading-amplitude-deg", option_with_default(&d.c4_heading, c.c4_heading_amplitude / kDeg),
+      "heading oscillation, two cycles")(
+      "c4-depth", option_with_default(&c.c4_depth, c.c4_depth),
+      "mean depth of the lowest tip rim point below the surface, m")(
+      "c4-depth-amplitude", option_with_default(&c.c4_depth_amplitude, c.c4_depth_amplitude),
+      "its oscillation, three cycles, m")(
+      "c4-lateral", option_with_default(&c.c4_lateral, c.c4_lateral),
+      "offset of the rim crossings' midpoint from the hole axis along their chord, m (> 0: "
+      "one contact point)")("c4-lateral-amplitude",
+                            option_with_default(&c.c4_lateral_amplitude, c.c4_lateral_amplitude),
+                            "its oscillation, one cycle, m");
+
   po::options_description imperfect("Imperfections of a real insertion (all off by default)");
   imperfect.add_options()("compliance", option_with_default(&c.compliance, c.compliance),
                           "peak depth the peg presses into its contacts, m")(
@@ -232,7 +253,7 @@ po::options_description describe(SimConfig& c, DegreeOptions& d, Cli& cli) {
                           "y of the grasp tilt");
 
   po::options_description all;
-  all.add(io).add(sampling).add(geometry).add(motion).add(imperfect).add(misaligned);
+  all.add(io).add(sampling).add(geometry).add(motion).add(probe).add(imperfect).add(misaligned);
   return all;
 }
 
@@ -258,7 +279,8 @@ std::optional<int> parse(int argc, char** argv, Cli& cli) {
   if (vm.count("help")) {
     std::cout << "Usage: " << kProgram
               << " --output POSES.csv --truth TRUTH.json [options]\n"
-                 "Simulates teleoperated peg-in-hole insertions (free, c1, c2, c23) with exact\n"
+                 "Simulates teleoperated peg-in-hole insertions (free, c1, c2, c23; c4 optionally) "
+                 "with exact\n"
                  "contact kinematics, optionally through a tilted hole and a tilted grasp, then\n"
                  "adds Gaussian pose noise. Negative values: use --option=-1. Exit codes: 0 ok,\n"
                  "1 cannot write output, 2 bad options.\n"
@@ -302,6 +324,9 @@ std::optional<int> parse(int argc, char** argv, Cli& cli) {
   c.free_wobble = d.wobble * kDeg;
   c.retreat_tilt = d.retreat_tilt * kDeg;
   c.spin_rate = d.spin * kDeg;
+  c.c4_tilt = d.c4_tilt * kDeg;
+  c.c4_rocking_amplitude = d.c4_rocking * kDeg;
+  c.c4_heading_amplitude = d.c4_heading * kDeg;
   c.hole_tilt_x = d.hole_tilt_x * kDeg;
   c.hole_tilt_y = d.hole_tilt_y * kDeg;
   c.grasp_tilt_x = d.grasp_tilt_x * kDeg;

@@ -47,7 +47,45 @@ class Checker {
   std::vector<std::string> errors;
 };
 
+// The probe's one-point contact needs the lowest rim point below the surface
+// but above the tip rim's level diameter (so that the chord between the
+// crossings has the lowest point on the hole's side), and the chord
+// off-centre and short enough to fit in the hole.
+void c4_errors(const SimConfig& c, Checker& k) {
+  const double half_pi = std::numbers::pi / 2;
+  const double lo = c.c4_tilt - std::abs(c.c4_rocking_amplitude);
+  const double hi = c.c4_tilt + std::abs(c.c4_rocking_amplitude);
+  if (!(lo > 0.0 && hi < half_pi)) {
+    k.add("c4_tilt", "c4_tilt +- c4_rocking_amplitude = [" + fmt(lo / kDeg) + ", " +
+                         fmt(hi / kDeg) + "] deg must lie inside (0, 90) deg");
+    return;
+  }
+  const double shallowest = c.c4_depth - std::abs(c.c4_depth_amplitude);
+  const double deepest = c.c4_depth + std::abs(c.c4_depth_amplitude);
+  if (!(shallowest > 0.0 && deepest < c.peg_radius * std::sin(lo))) {
+    k.add("c4_depth", "c4_depth +- c4_depth_amplitude = [" + fmt(shallowest) + ", " + fmt(deepest) +
+                          "] m must lie inside (0, r sin(c4 tilt)) = (0, " +
+                          fmt(c.peg_radius * std::sin(lo)) + ")");
+    return;
+  }
+  const double nearest = c.c4_lateral - std::abs(c.c4_lateral_amplitude);
+  const double farthest = c.c4_lateral + std::abs(c.c4_lateral_amplitude) + max_c4_half_chord(c);
+  if (!(nearest > 0.0)) {
+    k.add("c4_lateral", "c4_lateral - |c4_lateral_amplitude| = " + fmt(nearest) +
+                            " m must be > 0 (at 0 the tip rim would touch the hole rim twice)");
+  } else if (!(farthest < c.hole_radius)) {
+    k.add("c4_lateral", "c4_lateral + |c4_lateral_amplitude| + the largest half chord = " +
+                            fmt(farthest) + " m must be below hole_radius " + fmt(c.hole_radius));
+  }
+}
+
 }  // namespace
+
+double max_c4_half_chord(const SimConfig& c) {
+  const double s = std::sin(c.c4_tilt - std::abs(c.c4_rocking_amplitude));
+  const double cos_half = 1.0 - (c.c4_depth + std::abs(c.c4_depth_amplitude)) / (c.peg_radius * s);
+  return c.peg_radius * std::sqrt(std::max(0.0, 1.0 - cos_half * cos_half));
+}
 
 double effective_c23_start_tilt(const SimConfig& c) {
   return std::min(c.c23_start_tilt, 0.9 * max_c23_tilt(c.peg_radius, c.hole_radius));
@@ -89,6 +127,14 @@ std::vector<std::string> config_errors(const SimConfig& c) {
       {"c23_duration", c.c23_duration},
       {"c23_start_tilt", c.c23_start_tilt},
       {"end_tilt", c.end_tilt},
+      {"c4_duration", c.c4_duration},
+      {"c4_tilt", c.c4_tilt},
+      {"c4_rocking_amplitude", c.c4_rocking_amplitude},
+      {"c4_heading_amplitude", c.c4_heading_amplitude},
+      {"c4_depth", c.c4_depth},
+      {"c4_depth_amplitude", c.c4_depth_amplitude},
+      {"c4_lateral", c.c4_lateral},
+      {"c4_lateral_amplitude", c.c4_lateral_amplitude},
       {"free_start_duration", c.free_start_duration},
       {"free_between_duration", c.free_between_duration},
       {"free_end_duration", c.free_end_duration},
@@ -151,6 +197,8 @@ std::vector<std::string> config_errors(const SimConfig& c) {
                           " deg (min of c23_start_tilt and 0.9 acos(r / R_h))");
   }
   k.non_negative("free_lift", c.free_lift);
+  k.phase("c4_duration", c.c4_duration, c.rate, true);
+  if (c.c4_duration > 0.0) c4_errors(c, k);
 
   k.non_negative("compliance", c.compliance);
   k.non_negative("bounce_rate", c.bounce_rate);

@@ -1,4 +1,4 @@
-// The three contact phases' poses. Each builds R from its angles and then solves
+// The contact phases' poses. Each builds R from its angles and then solves
 // the phase's contact condition for p, so the condition holds to rounding.
 #include <Eigen/Geometry>
 #include <cmath>
@@ -93,6 +93,38 @@ Pose c23_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, doub
   const double theta = theta23 + min_jerk(x) * (c.end_tilt - theta23);
   const double w = c23_axial_offset(c.peg_radius, c.hole_radius, theta);
   return on_near_rim(c, ins, peg_orientation(ins.heading, theta, phi), w);
+}
+
+Pose c4_pose(const SimConfig& c, const InsertionGeometry& ins, double tau, double phi) {
+  const double x = tau / c.c4_duration;
+  const double theta = c.c4_tilt + c.c4_rocking_amplitude * std::sin(kTwoPi * x);
+  const double psi =
+      ins.heading + std::numbers::pi + c.c4_heading_amplitude * std::sin(2.0 * kTwoPi * x);
+  const double depth = c.c4_depth + c.c4_depth_amplitude * std::sin(3.0 * kTwoPi * x);
+  const double lateral = c.c4_lateral + c.c4_lateral_amplitude * std::cos(kTwoPi * x);
+  const Eigen::Matrix3d R = peg_orientation(psi, theta, phi);
+  // The tip rim's height about the tip centre is -r s cos(a - a_low), s =
+  // sin(theta): with the lowest point `depth` below h, it crosses h at
+  // a_low +- half, cos(half) = 1 - depth / (r s). The crossings' chord is
+  // level, along R m_perp.
+  const Eigen::Vector3d m_low = lowest_rim_direction(R);
+  const Eigen::Vector3d m_perp(-m_low.y(), m_low.x(), 0.0);
+  const double s = std::hypot(R(2, 0), R(2, 1));
+  const double half = std::acos(1.0 - depth / (c.peg_radius * s));
+  const Eigen::Vector3d low = R * m_low;
+  const Eigen::Vector2d along = (R * m_perp).head<2>();
+  // The chord's midpoint `lateral` along it from the hole axis and on the
+  // near rim's side, so that its + end is on the rim and its - end inside.
+  const double half_chord = c.peg_radius * std::sin(half);
+  const double reach = lateral + half_chord;
+  Eigen::Vector2d across(-along.y(), along.x());
+  if (across.dot(-ins.approach.head<2>()) < 0.0) across = -across;
+  const Eigen::Vector2d centre(c.hole_center_x, c.hole_center_y);
+  const Eigen::Vector2d midpoint =
+      centre + lateral * along + std::sqrt(c.hole_radius * c.hole_radius - reach * reach) * across;
+  const Eigen::Vector2d tip_xy = midpoint - c.peg_radius * std::cos(half) * low.head<2>();
+  const Eigen::Vector3d tip(tip_xy.x(), tip_xy.y(), c.surface_height - depth + c.peg_radius * s);
+  return Pose{R, tool_position(R, c.peg_length, Eigen::Vector3d::Zero(), tip)};
 }
 
 }  // namespace contactid::sim

@@ -94,6 +94,7 @@ Eigen::Vector3d pressing_direction(State state, const Eigen::Matrix3d& R,
                                    const Eigen::Vector3d& approach) {
   switch (state) {
     case State::c1:
+    case State::c4:  // the tip rim pressed down onto the hole rim's edge
       return -Eigen::Vector3d::UnitZ();
     case State::c2:
       return R * lowest_rim_direction(R);

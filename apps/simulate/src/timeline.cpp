@@ -16,6 +16,8 @@ std::string_view state_name(State state) {
       return "c2";
     case State::c23:
       return "c23";
+    case State::c4:
+      return "c4";
   }
   return "free";
 }
@@ -56,6 +58,10 @@ Timeline::Timeline(const SimConfig& config) : config_(config) {
   for (int k = 0; k < c.insertions; ++k) {
     insertions_.push_back(insertion_geometry(c, k));
     if (k > 0) push_free(c.free_between_duration);
+    if (c.c4_duration > 0.0) {
+      push(State::c4, k, c.c4_duration, false);
+      push_free(c.free_between_duration);
+    }
     push(State::c1, k, c.c1_duration, c.spin_in_c1);
     push(State::c2, k, c.c2_duration, true);
     push(State::c23, k, c.c23_duration, true);
@@ -100,6 +106,9 @@ Pose Timeline::pose(std::size_t i, double tau) const {
       break;
     case State::c2:
       pose = c2_pose(config_, ins, tau, phi, ph.imperfections);
+      break;
+    case State::c4:
+      pose = c4_pose(config_, ins, tau, phi);
       break;
     default:
       pose = c23_pose(config_, ins, tau, phi);

@@ -8,6 +8,7 @@ contactid_test(NAME test_sim
     test_sim_cli.cpp
     test_sim_imperfections.cpp
     tilt_test.cpp
+    c4_probe_test.cpp
   LIBRARIES contactid_pegsim)
 # The CLI tests run the built executable.
 add_dependencies(test_sim contactid_simulate)

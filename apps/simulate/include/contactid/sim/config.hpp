@@ -63,6 +63,24 @@ struct SimConfig {
   double c23_start_tilt = 12.0 * kDeg;  ///< theta23 (limited, see effective_ below)
   double end_tilt = 2.0 * kDeg;         ///< theta_end
 
+  // c4 probe, off unless c4_duration > 0: before each insertion's c1 the
+  // operator rests the tip rim on the near hole rim with the peg tilted away
+  // from the hole, its lowest rim point leading, just inside the hole: one
+  // point of the tip rim on one point of the hole rim (paper eq. 8). Free
+  // motion (free_between_duration) then carries the peg on to c1.
+  double c4_duration = 0.0;                   ///< 0: no probe
+  double c4_tilt = 15.0 * kDeg;               ///< mean tilt from vertical
+  double c4_rocking_amplitude = 5.0 * kDeg;   ///< tilt oscillation, one cycle
+  double c4_heading_amplitude = 10.0 * kDeg;  ///< heading about the hole's direction, two cycles
+  double c4_depth = 2e-4;                     ///< mean depth of the lowest rim point below h, m
+  double c4_depth_amplitude = 1e-4;           ///< its oscillation, three cycles, m
+  /// Mean offset, along the chord through the tip rim's two crossings of the
+  /// surface plane, of the chord's midpoint from the hole axis, m: the
+  /// crossing on that side is on the hole rim, the other inside (at 0 both
+  /// would touch: two contacts, not one).
+  double c4_lateral = 1e-3;
+  double c4_lateral_amplitude = 5e-4;  ///< its oscillation, one cycle, m
+
   // Free motion between contacts.
   double free_start_duration = 1.0;    ///< 0 skips the phase
   double free_between_duration = 1.5;  ///< 0 skips the phase
@@ -93,6 +111,10 @@ struct SimConfig {
   double grasp_tilt_x = 0.0;  ///< peg axis tilt in the tool frame about G x, rad (R_WG' = R_WG R_g)
   double grasp_tilt_y = 0.0;  ///< peg axis tilt in the tool frame about G y, rad
 };
+
+/// Half the chord between the tip rim's two crossings of the surface plane
+/// at the c4 probe's deepest and least tilted: the largest it gets.
+double max_c4_half_chord(const SimConfig& config);
 
 /// The largest |hole_tilt_*| and |grasp_tilt_*| accepted.
 inline constexpr double kMaxMisalignment = 10.0 * kDeg;

@@ -18,9 +18,9 @@ struct Pose {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();      ///< origin of G in W
 };
 
-enum class State { free, c1, c2, c23 };
+enum class State { free, c1, c2, c23, c4 };
 
-/// "free", "c1", "c2", "c23": the labels written per sample.
+/// "free", "c1", "c2", "c23", "c4": the labels written per sample.
 std::string_view state_name(State state);
 
 /// Where insertion k meets the hole.
@@ -44,6 +44,12 @@ Pose c2_pose(const SimConfig& config, const InsertionGeometry& ins, double tau, 
              const PhaseImperfections& imperfections = {});
 /// c23: c2's incidence plus the leading rim point on the wall at P3.
 Pose c23_pose(const SimConfig& config, const InsertionGeometry& ins, double tau, double phi);
+
+/// c4 probe: the peg tilted away from the hole (heading psi_k + pi), its tip
+/// rim crossing the surface plane at two points, the farther from the hole
+/// axis on the near hole rim, the other inside, the arc between them below
+/// the surface and inside the hole.
+Pose c4_pose(const SimConfig& config, const InsertionGeometry& ins, double tau, double phi);
 
 /// Smooth 6-DOF transfer: position minimum-jerk from `from` to `to` plus a bump
 /// that lifts the middle `lift` above the higher end; orientation slerp (minimum
