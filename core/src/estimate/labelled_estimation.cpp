@@ -305,6 +305,15 @@ void finish_state(const StateModel& state, StateEstimate& est,
                   std::vector<CircleEstimate>& diametric) {
   const std::size_t segment_count = parts.size();
   const Solution& sol = est.solution;
+  if (!sol.identifiable && sol.rows == 0 && est.first_pass.rows == 0 && !state.contacts.empty() &&
+      std::all_of(state.contacts.begin(), state.contacts.end(),
+                  [](const BoundContact& c) { return c.descriptor().exact_residual_count > 0; })) {
+    // The peg's c4: nothing for the two passes, by design.
+    result.notes.push_back("state " + state.name +
+                           ": no rows, only exact conditions: no two-pass estimate (the "
+                           "refinement uses them)");
+    return;
+  }
   if (!sol.identifiable) {
     std::string note = "state " + state.name + ": not identifiable: " + sol.reason;
     for (const auto& d : sol.unidentifiable) note += "; direction " + d;

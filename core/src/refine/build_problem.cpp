@@ -179,7 +179,13 @@ void add_exact_state(const StateModel& state, const StateEstimate& est,
       sample.pose = input[i];
       sample.weight_pose = neighbour_pose(input, i);
       sample.factor = covariance_factor(noise(seg.input, i), seg.input, i);
-      if (refresh_exact_weights(sample, tilt, values.data()))
+      // Defined at the measured pose too, where the cost is evaluated: the
+      // weights are taken at the neighbours' pose, which may cross into the
+      // contact where the measured one does not (c4 near the surface).
+      Eigen::MatrixXd jacobian;
+      std::vector<double> residuals(static_cast<std::size_t>(sample.residuals));
+      if (refresh_exact_weights(sample, tilt, values.data()) &&
+          whitened_exact_jacobian(sample, tilt, values.data(), residuals.data(), jacobian))
         problem.exact.push_back(std::move(sample));
     }
   }
@@ -251,8 +257,18 @@ Problem build_problem(const std::vector<StateModel>& states,
     if (!est || est->segments.empty()) continue;
     // Its exact conditions read only the globals, not the state's own
     // two-pass solution, so they take part whatever that says: the rows may
-    // be the wrong model (c2 under heading changes collapses to r ~ 0).
-    if (options.exact_conditions) {
+    // be the wrong model (c2 under heading changes collapses to r ~ 0). A
+    // state whose contacts give no rows at all (the peg's c4) has nothing
+    // else, so it takes part by them whatever the setting, but not beside a
+    // free tilt (not combined in this version, refinement.cpp).
+    const bool rowless = est->solution.rows == 0 && est->first_pass.rows == 0;
+    if (rowless && !options.exact_conditions && tilt.any_free()) {
+      problem.notes.push_back("state " + state.name +
+                              " left out: it has only exact conditions, which are not combined "
+                              "with the tilts in this version");
+      continue;
+    }
+    if (options.exact_conditions || rowless) {
       const std::string why = exact_trouble(state, start, options, problem.circle);
       if (why.empty()) {
         add_exact_state(state, *est, poses, start, noise, tilt, tilt_block, options.boundary_margin,

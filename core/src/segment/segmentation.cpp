@@ -7,6 +7,7 @@
 #include "contactid/errors.hpp"
 #include "contactid/parallel/parallel_for.hpp"
 #include "contactid/segment/boundary_placement.hpp"
+#include "contactid/segment/exact_scores.hpp"
 #include "contactid/solve/solve.hpp"
 #include "contactid/task/sample_durations.hpp"
 
@@ -61,11 +62,23 @@ std::vector<Segment> runs(std::size_t input, const std::vector<PoseMatrix>& pose
 // final solution where it has one (pass 2 made its values consistent with
 // each other: c1 alone separates h from L poorly, so its L only fits its
 // data together with the h it was solved with), otherwise the best estimate.
+// A state scored by its exact conditions reads the best estimates of what
+// they read (it has no solution of its own).
 std::vector<FixedValues> known_globals(const SegmentationSetup& setup,
-                                       const EstimationResult& estimate) {
+                                       const EstimationResult& estimate,
+                                       const std::vector<unsigned char>& by_exact) {
   std::vector<FixedValues> fixed(setup.states.size());
   for (std::size_t s = 0; s < setup.states.size(); ++s) {
     const StateModel& state = setup.states[s];
+    if (by_exact[s]) {
+      for (const auto& name : exact_parameter_names(state)) {
+        const auto it = estimate.parameters.find(name);
+        if (it == estimate.parameters.end() || !std::isfinite(it->second.value)) continue;
+        fixed[s].values[name] = it->second.value;
+        fixed[s].covariance[name][name] = it->second.std * it->second.std;
+      }
+      continue;
+    }
     const StateEstimate* own = nullptr;
     for (const auto& e : estimate.states)
       if (e.state == state.name && e.solution.identifiable) own = &e;
@@ -251,6 +264,11 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
 
   std::vector<FixedValues> fixed(S);
   if (!paper) fixed = initial_globals(setup, poses, out.noise, out.proposal_support_samples);
+  // The paper's acceptance test has no place for them: they stay rejected.
+  std::vector<unsigned char> by_exact(S, 0);
+  if (!paper)
+    for (std::size_t s = 0; s < S; ++s)
+      by_exact[s] = scored_by_exact_conditions(setup.states[s], poses);
   std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
   std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
   std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices
@@ -269,7 +287,9 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
       const StateModel& state = setup.states[s];
       if (state.contacts.empty()) return;  // free: the reference, score 0
       scored[j] = paper ? paper_scores(state, poses[k], setup.scores)
-                        : likelihood_scores(state, poses[k], fixed[s], out.noise, setup.scores);
+                  : by_exact[s]
+                      ? exact_condition_scores(state, poses[k], fixed[s], out.noise, setup.scores)
+                      : likelihood_scores(state, poses[k], fixed[s], out.noise, setup.scores);
     });
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const auto n = static_cast<Eigen::Index>(poses[k].size());
@@ -328,7 +348,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
       auto r = runs(k, poses[k], labels[k]);
       segments.insert(segments.end(), r.begin(), r.end());
     }
-    fixed = known_globals(setup, estimate_segments(setup.states, poses, segments, inner));
+    fixed = known_globals(setup, estimate_segments(setup.states, poses, segments, inner), by_exact);
     history.push_back(std::move(labels));
   }
   out.converged = out.converged || paper;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "chi2_acceptance.hpp"
 #include "contactid/segment/state_rows.hpp"
 #include "contactid/solve/solve.hpp"
 
@@ -17,8 +18,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Relative pivot threshold of the window fits: below it a direction is not
 // fitted (it then leaves the residual as it is and takes no degree of freedom).
 constexpr double kRankThreshold = 1e-9;
-// Standard normal quantile of the diagnostics' chi^2 acceptance (99.9%).
-constexpr double kAcceptanceZ = 3.090232;
 
 struct BlockFit {
   Eigen::VectorXd x;
@@ -83,12 +82,6 @@ double centred_r2_of(const Eigen::Ref<const Eigen::VectorXd>& b,
     sst += d * d;
   }
   return sst > 0.0 ? 1.0 - e.squaredNorm() / sst : kNaN;
-}
-
-// Wilson-Hilferty approximation of the chi^2 quantile with `dof` degrees.
-double chi2_quantile(double dof, double z) {
-  const double c = 2.0 / (9.0 * dof);
-  return dof * std::pow(1.0 - c + z * std::sqrt(c), 3);
 }
 
 std::size_t expected_rows(const StateModel& state) {
