@@ -142,9 +142,10 @@ void add_exact_state(const StateModel& state, const StateEstimate& est,
                      const std::vector<std::vector<PoseMatrix>>& poses,
                      const EstimationResult& start, const PoseCovarianceAt& noise,
                      const TiltModel& tilt, const std::array<std::size_t, kTiltAngles>& tilt_block,
-                     double margin, Builder& builder, Problem& problem) {
+                     double margin, bool instrumented, Builder& builder, Problem& problem) {
   ExactSample model;
   model.state = &state;
+  model.instrumented = instrumented;
   for (const BoundContact& contact : state.contacts) {
     const PluginDescriptor& d = contact.descriptor();
     std::vector<std::size_t> slots;
@@ -261,7 +262,7 @@ Problem build_problem(const std::vector<StateModel>& states,
     // state whose contacts give no rows at all (the peg's c4) has nothing
     // else, so it takes part by them whatever the setting, but not beside a
     // free tilt (not combined in this version, refinement.cpp).
-    const bool rowless = est->solution.rows == 0 && est->first_pass.rows == 0;
+    const bool rowless = only_exact_conditions(state, *est);
     if (rowless && !options.exact_conditions && tilt.any_free()) {
       problem.notes.push_back("state " + state.name +
                               " left out: it has only exact conditions, which are not combined "
@@ -272,7 +273,7 @@ Problem build_problem(const std::vector<StateModel>& states,
       const std::string why = exact_trouble(state, start, options, problem.circle);
       if (why.empty()) {
         add_exact_state(state, *est, poses, start, noise, tilt, tilt_block, options.boundary_margin,
-                        builder, problem);
+                        !options.exact_conditions, builder, problem);
         problem.states.push_back(state.name);
         problem.exact_states.push_back(state.name);
         continue;

@@ -7,6 +7,8 @@
 
 #include <ceres/cost_function.h>
 
+#include <algorithm>
+
 #include "exact_sample.hpp"
 
 namespace contactid::refinement {
@@ -21,6 +23,12 @@ class ExactCost final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
+    if (sample_.retired) {  // no longer part of the problem (refine_problem.hpp)
+      std::fill(residuals, residuals + sample_.residuals, 0.0);
+      for (std::size_t j = 0; jacobians && j < sample_.blocks.size(); ++j)
+        if (jacobians[j]) std::fill(jacobians[j], jacobians[j] + sample_.residuals, 0.0);
+      return true;
+    }
     std::vector<double> v(sample_.blocks.size());
     for (std::size_t j = 0; j < v.size(); ++j) v[j] = parameters[j][0];
     if (!jacobians) return whitened_exact(sample_, tilt_, v.data(), residuals);

@@ -45,6 +45,7 @@ bool raw_residuals(const ExactSample& s, const PoseMatrix& pose, const double* v
 
 bool whitened_exact(const ExactSample& s, const TiltModel& tilt, const double* v, double* out,
                     bool at_weight_pose) {
+  if (s.retired) return false;
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSampleRows, 1> r(s.residuals);
   const PoseMatrix& pose = at_weight_pose ? s.weight_pose : s.pose;
   if (!raw_residuals(s, turned(s, tilt, pose, v), v, r.data())) return false;
@@ -66,8 +67,18 @@ bool whitened_exact_jacobian(const ExactSample& s, const TiltModel& tilt, const 
     moved[static_cast<std::size_t>(j)] = v[j] - h;
     const bool down = whitened_exact(s, tilt, moved.data(), minus.data(), at_weight_pose);
     moved[static_cast<std::size_t>(j)] = v[j];
-    if (!up || !down) return false;
-    jacobian.col(j) = (plus - minus) / (2.0 * h);
+    // One-sided beside the edge of the condition's domain (the peg's c4
+    // where the tip rim barely crosses the surface plane): Ceres' solve
+    // fails outright on a Jacobian it cannot have at a point it has accepted.
+    const Eigen::Map<const Eigen::VectorXd> at(out, s.residuals);
+    if (up && down)
+      jacobian.col(j) = (plus - minus) / (2.0 * h);
+    else if (up)
+      jacobian.col(j) = (plus - at) / h;
+    else if (down)
+      jacobian.col(j) = (at - minus) / h;
+    else
+      return false;
   }
   return true;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "block_map.hpp"
+#include "exact_sample.hpp"
 #include "whitened_residual.hpp"
 
 namespace contactid::refinement {
@@ -26,6 +27,26 @@ struct Sums {
   std::size_t samples = 0;
 };
 
+// The Huber loss' weight rho'(|e|^2) on a whitened residual e: the score is
+// w J_Z^T W e, so the model's meat takes w^2.
+double huber_weight(double huber_scale, double norm, Eigen::Index rows) {
+  if (huber_scale <= 0.0) return 1.0;
+  const double a = huber_threshold(huber_scale, rows);
+  return norm > a ? a / norm : 1.0;
+}
+
+void add_score(const std::vector<std::size_t>& touched, const Eigen::MatrixXd& ZW,
+               const Eigen::MatrixXd& JA, const Eigen::MatrixXd& JZ, const Eigen::VectorXd& e,
+               double w, Sums& sums) {
+  const Eigen::VectorXd score = ZW * e;
+  scatter_add(touched, ZW * JA, sums.M);
+  scatter_add(touched, w * (ZW * JZ), sums.S);
+  scatter_add(touched, score * score.transpose(), sums.empirical);
+  for (std::size_t a = 0; a < touched.size(); ++a)
+    sums.g(static_cast<Eigen::Index>(touched[a])) += score(static_cast<Eigen::Index>(a));
+  ++sums.samples;
+}
+
 Sums accumulate(const Problem& problem, const std::vector<double>& values, double huber_scale) {
   const auto nb = static_cast<Eigen::Index>(problem.blocks.size());
   Sums sums{Eigen::MatrixXd::Zero(nb, nb), Eigen::MatrixXd::Zero(nb, nb),
@@ -40,23 +61,28 @@ Sums accumulate(const Problem& problem, const std::vector<double>& values, doubl
     const Eigen::MatrixXd Linv =
         L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(L.rows(), L.cols()));
     const Eigen::MatrixXd W = Linv.transpose() * Linv;
-    // The Huber loss' weight rho'(|L^-1 e|^2): the score is w J_Z^T W e, so
-    // the model's meat takes w^2.
-    double w = 1.0;
-    if (huber_scale > 0.0) {
-      const double norm = (Linv * e).norm();
-      const double a = huber_threshold(huber_scale, e.size());
-      if (norm > a) w = a / norm;
-    }
+    const double w = huber_weight(huber_scale, (Linv * e).norm(), e.size());
     const Eigen::MatrixXd JA = -(s.A * map.dy), JZ = -(s.Z * map.dy);
-    const Eigen::MatrixXd ZW = w * (JZ.transpose() * W);
-    const Eigen::VectorXd score = ZW * e;
-    scatter_add(map.touched, ZW * JA, sums.M);
-    scatter_add(map.touched, w * (ZW * JZ), sums.S);
-    scatter_add(map.touched, score * score.transpose(), sums.empirical);
-    for (std::size_t a = 0; a < map.touched.size(); ++a)
-      sums.g(static_cast<Eigen::Index>(map.touched[a])) += score(static_cast<Eigen::Index>(a));
-    ++sums.samples;
+    add_score(map.touched, w * (JZ.transpose() * W), JA, JZ, e, w, sums);
+  }
+  // The exact conditions' residuals come whitened (W = I); their instrument
+  // is their Jacobian at the pose the neighbours predict, where the weights
+  // are taken: the Jacobian at the measured pose moves with the sample's own
+  // noise, and so biases the least squares as the rows' A does (c4: the peg
+  // and hole radius +0.4 std at 0.05 mm, docs/accuracy.md).
+  Eigen::VectorXd e, at_weight;
+  Eigen::MatrixXd JA, JZ;
+  for (const ExactSample& s : problem.exact) {
+    const std::vector<double> v = exact_block_values(s, values);
+    e.resize(s.residuals);
+    at_weight.resize(s.residuals);
+    // Undefined (or retired) at these values: out, as in the chi-square
+    // and the bound.
+    if (!whitened_exact_jacobian(s, problem.tilt, v.data(), e.data(), JA) ||
+        !whitened_exact_jacobian(s, problem.tilt, v.data(), at_weight.data(), JZ, true))
+      continue;
+    const double w = huber_weight(huber_scale, e.norm(), e.size());
+    add_score(s.blocks, w * JZ.transpose(), JA, JZ, e, w, sums);
   }
   return sums;
 }
@@ -64,10 +90,16 @@ Sums accumulate(const Problem& problem, const std::vector<double>& values, doubl
 }  // namespace
 
 bool instrumentable(const Problem& problem) {
-  if (!problem.exact.empty() || problem.samples.empty()) return false;
-  return std::all_of(problem.samples.begin(), problem.samples.end(), [](const SampleRows& s) {
-    return s.tilts.empty() && s.Z.rows() == s.A.rows() && s.Z.cols() == s.A.cols();
-  });
+  if (problem.exact.empty() && problem.samples.empty()) return false;
+  return std::all_of(problem.samples.begin(), problem.samples.end(),
+                     [](const SampleRows& s) {
+                       return s.tilts.empty() && s.Z.rows() == s.A.rows() &&
+                              s.Z.cols() == s.A.cols();
+                     }) &&
+         std::all_of(problem.exact.begin(), problem.exact.end(), [](const ExactSample& s) {
+           return s.instrumented && std::all_of(s.tilt_slot.begin(), s.tilt_slot.end(),
+                                                [](int slot) { return slot < 0; });
+         });
 }
 
 InstrumentedSolve instrumented_solve(const Problem& problem, std::vector<double>& values,

@@ -43,8 +43,11 @@ struct InstrumentedSolve {
   Eigen::MatrixXd empirical;   ///< blocks x blocks (empirical meat)
 };
 
-/// Whether the problem is one the instrumented solve handles: rows only (no
-/// exact conditions), no free tilt angles, instruments built for every sample.
+/// Whether the problem is one the instrumented solve handles: no free tilt
+/// angles, instruments built for every sample with rows, and every sample
+/// refined by exact conditions marked ExactSample::instrumented (those of a
+/// state without rows, beside the rows), whose instrument is its Jacobian at
+/// the neighbours' pose.
 bool instrumentable(const Problem& problem);
 
 /// Moves `values` from the least-squares solution to the instrumented one.

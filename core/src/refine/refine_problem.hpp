@@ -77,6 +77,15 @@ struct ExactSample {
   Eigen::Index residuals = 0;
   Eigen::MatrixXd whitening;  ///< L^-1, with L L^T the residuals' covariance
   Eigen::VectorXd shift;      ///< the residuals' mean under the noise (second order)
+  /// Left out after a solve at whose solution its condition is undefined
+  /// (the peg's c4 where the tip rim barely crosses the surface plane):
+  /// whitened_exact then fails and the Ceres cost gives zeros.
+  bool retired = false;
+  /// Takes part in the instrumented solve (its Jacobian at weight_pose the
+  /// instrument): the samples of a state that has no rows, refined beside
+  /// the rows. With `exact_conditions` every exact state stays least squares:
+  /// from one heading the instruments were weak (docs/accuracy.md).
+  bool instrumented = false;
 };
 
 struct Block {

@@ -121,6 +121,24 @@ void refresh_weights(Problem& problem, const std::vector<double>& values) {
                                       refinement::exact_block_values(e, values).data());
 }
 
+// Retires the exact samples whose condition is undefined at `values` at
+// their measured pose (refine_problem.hpp): the next solve would fail at its
+// first evaluation. Returns how many samples went.
+std::size_t retire_undefined(Problem& problem, const std::vector<double>& values) {
+  std::size_t samples = 0;
+  Eigen::MatrixXd J;
+  for (refinement::ExactSample& e : problem.exact) {
+    if (e.retired) continue;
+    std::vector<double> r(static_cast<std::size_t>(e.residuals));
+    if (refinement::whitened_exact_jacobian(
+            e, problem.tilt, refinement::exact_block_values(e, values).data(), r.data(), J))
+      continue;
+    e.retired = true;
+    ++samples;
+  }
+  return samples;
+}
+
 // ceres::Covariance of the global blocks; empty when it cannot be computed.
 Eigen::MatrixXd ceres_covariance(ceres::Problem& cp, std::vector<double>& values,
                                  const std::vector<std::size_t>& globals) {
@@ -332,11 +350,15 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &cp, &summary);
   int iterations = static_cast<int>(summary.iterations.size()) - 1;
+  std::size_t retired = 0;
   for (int round = 1; round < kMaxWeightRounds && !problem.exact.empty() &&
                       summary.termination_type == ceres::CONVERGENCE;
        ++round) {
     const std::vector<double> before = values;
     refresh_weights(problem, values);
+    const std::size_t gone = retire_undefined(problem, values);
+    retired += gone;
+    result.samples -= gone;
     ceres::Solve(solver, &cp, &summary);
     iterations += static_cast<int>(summary.iterations.size()) - 1;
     double moved = 0.0;
@@ -344,6 +366,13 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
       if (problem.blocks[b].global)
         moved = std::max(moved, std::abs(values[b] - before[b]) / (1.0 + std::abs(before[b])));
     if (moved < kWeightsSettled) break;
+  }
+  if (retired > 0) {
+    for (const refinement::ExactSample& e : problem.exact)
+      if (e.retired) result.residuals -= static_cast<std::size_t>(e.residuals);
+    result.notes.push_back(std::to_string(retired) +
+                           " samples refined by their exact conditions left out: undefined at "
+                           "a solution (the contact barely holds there)");
   }
   // Where the solver stopped, converged or not: the next linearisation point
   // of the tilt rounds.
@@ -383,8 +412,13 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
   std::vector<std::size_t> globals;
   for (std::size_t b = 0; b < problem.blocks.size(); ++b)
     if (problem.blocks[b].global) globals.push_back(b);
-  const Eigen::MatrixXd C = ceres_covariance(cp, values, globals);
-  if (C.size() == 0) {
+  // With exact conditions the stds come from the information at the
+  // neighbours' poses (below), and ceres::Covariance at the noisy ones may
+  // call rank deficient what a sample beside the edge of its condition's
+  // domain makes ill-scaled (c4, 1 of 30 seeds of the probes).
+  const Eigen::MatrixXd C =
+      problem.exact.empty() ? ceres_covariance(cp, values, globals) : Eigen::MatrixXd();
+  if (problem.exact.empty() && C.size() == 0) {
     result.reason = "not identifiable: ceres::Covariance found the problem rank deficient";
     return result;
   }
@@ -443,9 +477,12 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
       }
     }
     std::ostringstream note;
-    note << "instrumented (the neighbours' rows as instruments, " << instrumented->iterations
-         << " steps): " << std::setprecision(2) << moved
-         << " std from the weighted least-squares solution at most (" << which << ")";
+    note << "instrumented (the neighbours' "
+         << (problem.exact.empty()     ? "rows"
+             : problem.samples.empty() ? "poses"
+                                       : "rows and poses")
+         << " as instruments, " << instrumented->iterations << " steps): " << std::setprecision(2)
+         << moved << " std from the weighted least-squares solution at most (" << which << ")";
     result.notes.push_back(note.str());
   }
   add_derived(problem, values, info.covariance, start, options, result);
@@ -524,12 +561,10 @@ RefinementResult refine_tilted(const std::vector<StateModel>& states,
   return r;
 }
 
-}  // namespace
-
-RefinementResult refine(const std::vector<StateModel>& states,
-                        const std::vector<std::vector<PoseMatrix>>& poses,
-                        const EstimationResult& start, const PoseCovarianceAt& noise,
-                        const RefinementOptions& options) {
+RefinementResult refine_model(const std::vector<StateModel>& states,
+                              const std::vector<std::vector<PoseMatrix>>& poses,
+                              const EstimationResult& start, const PoseCovarianceAt& noise,
+                              const RefinementOptions& options) {
   if (!options.grasp_tilt && !options.environment_tilt)
     return refine_at(states, poses, start, noise, options, {});
   if (options.exact_conditions) {
@@ -604,6 +639,58 @@ RefinementResult refine(const std::vector<StateModel>& states,
   RefinementResult rigid = refine_at(states, poses, start, noise, options, held);
   rigid.notes.insert(rigid.notes.begin(), notes.begin(), notes.end());
   return rigid;
+}
+
+// A state with segments in `start` that has only exact conditions (c4).
+bool rowless(const StateModel& state, const EstimationResult& start) {
+  for (const StateEstimate& e : start.states)
+    if (e.state == state.name) return only_exact_conditions(state, e);
+  return false;
+}
+
+}  // namespace
+
+RefinementResult refine(const std::vector<StateModel>& states,
+                        const std::vector<std::vector<PoseMatrix>>& poses,
+                        const EstimationResult& start, const PoseCovarianceAt& noise,
+                        const RefinementOptions& options) {
+  // A state with only exact conditions is defined only near its contact
+  // (c4: where the tip rim crosses the surface plane). From the two-pass
+  // start, a few tenths of a millimetre off in L and h, the solve stepped
+  // where some of its samples were undefined and stalled (2 of 30 seeds of
+  // the c4 probes). So the other states are refined first and it joins
+  // from their answer, within a few of their stds of the final one.
+  std::vector<StateModel> with_rows;
+  for (const StateModel& s : states)
+    if (!rowless(s, start)) with_rows.push_back(s);
+  if (with_rows.size() == states.size() || with_rows.empty() || options.exact_conditions ||
+      options.grasp_tilt || options.environment_tilt)
+    return refine_model(states, poses, start, noise, options);
+  const RefinementResult first = refine_model(with_rows, poses, start, noise, options);
+  if (!first.identifiable) return refine_model(states, poses, start, noise, options);
+  EstimationResult warm = start;
+  for (const auto& [name, p] : first.parameters) {
+    const auto it = warm.parameters.find(name);
+    if (it != warm.parameters.end()) it->second.value = p.value;
+  }
+  if (warm.circle) {
+    const auto refined = [&](const std::string& name, double& value) {
+      if (const auto it = first.parameters.find(name); it != first.parameters.end())
+        value = it->second.value;
+    };
+    refined(options.circle_center_x, warm.circle->center.x());
+    refined(options.circle_center_y, warm.circle->center.y());
+    refined(options.circle_radius, warm.circle->radius);
+  }
+  RefinementResult result = refine_model(states, poses, warm, noise, options);
+  for (auto& [name, p] : result.parameters) {
+    const auto it = start.parameters.find(name);
+    if (it != start.parameters.end()) p.start = it->second.value;
+  }
+  result.notes.insert(result.notes.begin(),
+                      "the states with only exact conditions joined from the refinement of the "
+                      "others");
+  return result;
 }
 
 }  // namespace contactid

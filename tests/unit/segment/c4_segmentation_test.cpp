@@ -151,6 +151,12 @@ TEST(C4Segmentation, TheProbesAreFoundAndRefinedWithTheRest) {
         EXPECT_LE(std::abs(*b.offset), 5) << seed;
       }
     }
+    // Nothing for the two passes, and they say why.
+    EXPECT_NE(std::find(outcome.estimate.notes.begin(), outcome.estimate.notes.end(),
+                        "state c4: no rows, only exact conditions: no two-pass estimate (the "
+                        "refinement uses them)"),
+              outcome.estimate.notes.end())
+        << seed;
     const RefinementResult refined =
         refine(states, poses, outcome.estimate, outcome.noise, refinement_options(task));
     ASSERT_TRUE(refined.identifiable) << refined.reason;
