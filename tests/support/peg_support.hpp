@@ -5,6 +5,9 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,6 +44,25 @@ inline const TaskConfig& example_task() {
   static const TaskConfig task =
       load_task_config(std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole/task.yaml");
   return task;
+}
+
+/// examples/peg_in_hole/task.yaml with contact c4 (c4_exact, the tip rim on
+/// the hole rim) and its state added, entered from and left to free: the
+/// task for the simulator's c4 probes (SimConfig::c4_duration).
+inline TaskConfig task_with_c4() {
+  std::ifstream in(std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole/task.yaml");
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = yaml.find(from);
+    if (at == std::string::npos)
+      throw std::logic_error("task_with_c4: the example task has no \"" + from + "\"");
+    yaml.replace(at, from.size(), to);
+  };
+  replace("plugins: [c1_tangent,", "plugins: [c4_exact, c1_tangent,");
+  replace("contacts:", "contacts:\n  c4: {model: c4_exact, motion: fixed_in_object}");
+  replace("  c23: [c2, c3]\n", "  c23: [c2, c3]\n  c4: [c4]\n");
+  replace("  free: [c1]\n", "  free: [c1, c4]\n  c4: [free]\n");
+  return parse_task_config(yaml, "task.yaml with c4");
 }
 
 /// Every state of `task`, its contacts bound to the plugins the task names.

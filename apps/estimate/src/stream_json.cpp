@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "contactid/errors.hpp"
+#include "contactid/segment/exact_scores.hpp"
 #include "json_number.hpp"
 
 namespace contactid::app {
@@ -71,7 +72,11 @@ void apply_prior(const std::string& path, stream::StreamSetup& setup) {
       for (const json& st : result["states"])
         if (st.is_object() && st.value("state", "") == state.name && st.contains("unknowns"))
           own = &st["unknowns"];
-    for (const std::string& name : state.global_parameters()) {
+    // A state scored by its exact conditions reads their parameters.
+    const std::vector<std::string> names = scored_by_exact_conditions(state)
+                                               ? exact_parameter_names(state)
+                                               : state.global_parameters();
+    for (const std::string& name : names) {
       double value = 0.0, std = 0.0;
       // The joint refinement's value, where it gave one, is the offline run's
       // best for every state; else the state's own solution, else the answer.

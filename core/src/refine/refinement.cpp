@@ -339,6 +339,10 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
                                   ? ceres::SPARSE_NORMAL_CHOLESKY
                                   : ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
+  // Ceres' own warnings ("Step failed to evaluate", where a step leaves an
+  // exact condition's domain) went to stderr through glog; what matters of
+  // a solve reaches the user as RefinementResult's reason and notes.
+  solver.logging_type = ceres::SILENT;
   // A cost change of 1e-12 relative is far below what the estimate's std
   // can tell (the cost is chi^2 / 2 ~ residuals / 2); at 1e-16 a large
   // problem went on for 20 more iterations of rounding-level steps (RESULT

@@ -74,6 +74,14 @@ bool scored_by_exact_conditions(const StateModel& state,
   return true;
 }
 
+bool scored_by_exact_conditions(const StateModel& state) {
+  return !state.contacts.empty() &&
+         std::all_of(
+             state.contacts.begin(), state.contacts.end(),
+             [](const BoundContact& c) { return c.descriptor().exact_residual_count > 0; }) &&
+         state.global_parameters().empty() && state.local_unknowns().empty();
+}
+
 std::vector<std::string> exact_parameter_names(const StateModel& state) {
   std::vector<std::string> out;
   for (const BoundContact& c : state.contacts) {

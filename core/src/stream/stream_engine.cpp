@@ -9,6 +9,7 @@
 #include "contactid/errors.hpp"
 #include "contactid/estimate/labelled_estimation.hpp"
 #include "contactid/estimate/task_options.hpp"
+#include "contactid/segment/exact_scores.hpp"
 
 namespace contactid::stream {
 namespace {
@@ -85,9 +86,14 @@ void StreamEngine::start(const PoseNoise& noise) {
   noise_ = noise;
   const std::size_t S = setup_.states.size();
   state_contacts_.assign(S, {});
+  by_exact_.assign(S, 0);
   for (std::size_t s = 0; s < S; ++s) {
     const auto& contacts = setup_.states[s].contacts;
     if (contacts.empty()) continue;
+    if (scored_by_exact_conditions(setup_.states[s])) {
+      by_exact_[s] = 1;
+      continue;
+    }
     scorers_[s].emplace(setup_.states[s], setup_.fixed[s], noise, setup_.scores);
     for (std::size_t c = 0; c < contacts.size(); ++c) {
       std::size_t u = 0;
@@ -108,6 +114,13 @@ void StreamEngine::score(const PoseMatrix& pose) {
     contact_sensitivity(setup_.states[contacts_[u].first].contacts[contacts_[u].second], pose,
                         sensitivities_[u]);
   for (std::size_t s = 0; s < scorers_.size(); ++s) {
+    if (by_exact_[s]) {
+      scores_[s] = exact_condition_scores(setup_.states[s], std::span<const PoseMatrix>(&pose, 1),
+                                          setup_.fixed[s], *noise_, setup_.scores)
+                       .score.front();
+      within_cap_[s] = 0;
+      continue;
+    }
     if (!scorers_[s]) continue;  // free: the reference, score 0
     const std::vector<std::size_t>& own = state_contacts_[s];
     for (std::size_t c = 0; c < own.size(); ++c) pointers_[c] = &sensitivities_[own[c]];

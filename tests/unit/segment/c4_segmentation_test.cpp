@@ -7,8 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <string>
 
 #include "build_budget.hpp"
@@ -23,22 +21,6 @@
 namespace contactid {
 namespace {
 
-// The example task with the c4 state added, entered from and left to free.
-TaskConfig task_with_c4() {
-  std::ifstream in(std::string(CONTACTID_SOURCE_DIR) + "/examples/peg_in_hole/task.yaml");
-  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto replace = [&](const std::string& from, const std::string& to) {
-    const auto at = yaml.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    yaml.replace(at, from.size(), to);
-  };
-  replace("plugins: [c1_tangent,", "plugins: [c4_exact, c1_tangent,");
-  replace("contacts:", "contacts:\n  c4: {model: c4_exact, motion: fixed_in_object}");
-  replace("  c23: [c2, c3]\n", "  c23: [c2, c3]\n  c4: [c4]\n");
-  replace("  free: [c1]\n", "  free: [c1, c4]\n  c4: [free]\n");
-  return parse_task_config(yaml, "task.yaml with c4");
-}
-
 sim::SimConfig probing(std::uint64_t seed) {
   sim::SimConfig c = test::noisy_insertion(seed, 3);
   c.c4_duration = 2.0;
@@ -52,7 +34,7 @@ std::size_t index_of(const std::vector<StateModel>& states, const std::string& n
 }
 
 TEST(C4Segmentation, OnlyAStateWithoutRowsIsScoredByItsExactConditions) {
-  const TaskConfig task = task_with_c4();
+  const TaskConfig task = test::task_with_c4();
   const std::vector<StateModel> states = test::task_states(task);
   const auto sim = sim::simulate(probing(1));
   const std::vector<std::vector<PoseMatrix>> poses = {to_matrices(sim.trajectory)};
@@ -64,7 +46,7 @@ TEST(C4Segmentation, OnlyAStateWithoutRowsIsScoredByItsExactConditions) {
 }
 
 TEST(C4Segmentation, ItsScoreIsTheWhitenedConditionWhereItHoldsAndTheCapElsewhere) {
-  const TaskConfig task = task_with_c4();
+  const TaskConfig task = test::task_with_c4();
   const std::vector<StateModel> states = test::task_states(task);
   const StateModel& c4 = states[index_of(states, "c4")];
   sim::SimConfig c = probing(1);
@@ -131,7 +113,7 @@ TEST(C4Segmentation, ItsScoreIsTheWhitenedConditionWhereItHoldsAndTheCapElsewher
 }
 
 TEST(C4Segmentation, TheProbesAreFoundAndRefinedWithTheRest) {
-  const TaskConfig task = task_with_c4();
+  const TaskConfig task = test::task_with_c4();
   EstimationOptions estimation = estimation_options(task);
   estimation.window = 0;
   const std::vector<StateModel> states = test::task_states(task);

@@ -32,6 +32,12 @@ namespace contactid {
 bool scored_by_exact_conditions(const StateModel& state,
                                 std::span<const std::vector<PoseMatrix>> poses);
 
+/// The same rule for a stream, which cannot look at every pose first: every
+/// contact has an exact condition and the state has no unknowns at all (no
+/// global parameters, no window constants) for rows to determine. For the
+/// peg's c4 the two agree.
+bool scored_by_exact_conditions(const StateModel& state);
+
 /// The global parameters the contacts' exact conditions read, each once, in
 /// the order of first use.
 std::vector<std::string> exact_parameter_names(const StateModel& state);
