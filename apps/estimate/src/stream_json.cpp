@@ -4,7 +4,6 @@
 #include <fstream>
 
 #include "contactid/errors.hpp"
-#include "contactid/segment/exact_scores.hpp"
 #include "json_number.hpp"
 
 namespace contactid::app {
@@ -73,9 +72,8 @@ void apply_prior(const std::string& path, stream::StreamSetup& setup) {
         if (st.is_object() && st.value("state", "") == state.name && st.contains("unknowns"))
           own = &st["unknowns"];
     // A state scored by its exact conditions reads their parameters.
-    const std::vector<std::string> names = scored_by_exact_conditions(state)
-                                               ? exact_parameter_names(state)
-                                               : state.global_parameters();
+    const std::vector<std::string> names =
+        state.only_exact_conditions() ? state.exact_parameters() : state.global_parameters();
     for (const std::string& name : names) {
       double value = 0.0, std = 0.0;
       // The joint refinement's value, where it gave one, is the offline run's

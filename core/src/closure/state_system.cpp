@@ -12,6 +12,25 @@ std::vector<std::string> StateModel::global_parameters() const {
   return out;
 }
 
+bool StateModel::only_exact_conditions() const {
+  return !contacts.empty() &&
+         std::all_of(
+             contacts.begin(), contacts.end(),
+             [](const BoundContact& c) { return c.descriptor().exact_residual_count > 0; }) &&
+         global_parameters().empty() && local_unknowns().empty();
+}
+
+std::vector<std::string> StateModel::exact_parameters() const {
+  std::vector<std::string> out;
+  for (const BoundContact& c : contacts) {
+    const PluginDescriptor& d = c.descriptor();
+    for (std::uint32_t j = 0; j < d.exact_parameter_count; ++j)
+      if (std::find(out.begin(), out.end(), d.exact_parameters[j]) == out.end())
+        out.emplace_back(d.exact_parameters[j]);
+  }
+  return out;
+}
+
 std::vector<std::string> StateModel::local_unknowns() const {
   std::vector<std::string> out;
   for (const auto& c : contacts) {

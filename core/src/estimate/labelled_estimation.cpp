@@ -18,13 +18,6 @@
 
 namespace contactid {
 
-bool only_exact_conditions(const StateModel& state, const StateEstimate& estimate) {
-  return !estimate.segments.empty() && !estimate.solution.identifiable &&
-         estimate.solution.rows == 0 && estimate.first_pass.rows == 0 && !state.contacts.empty() &&
-         std::all_of(state.contacts.begin(), state.contacts.end(),
-                     [](const BoundContact& c) { return c.descriptor().exact_residual_count > 0; });
-}
-
 namespace {
 
 // Above this the rim points cover too few directions for a circle (a quarter
@@ -313,7 +306,7 @@ void finish_state(const StateModel& state, StateEstimate& est,
                   std::vector<CircleEstimate>& diametric) {
   const std::size_t segment_count = parts.size();
   const Solution& sol = est.solution;
-  if (only_exact_conditions(state, est)) {
+  if (state.only_exact_conditions()) {
     result.notes.push_back("state " + state.name +
                            ": no rows, only exact conditions: no two-pass estimate (the "
                            "refinement uses them)");

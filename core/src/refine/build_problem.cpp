@@ -183,10 +183,8 @@ void add_exact_state(const StateModel& state, const StateEstimate& est,
       // Defined at the measured pose too, where the cost is evaluated: the
       // weights are taken at the neighbours' pose, which may cross into the
       // contact where the measured one does not (c4 near the surface).
-      Eigen::MatrixXd jacobian;
-      std::vector<double> residuals(static_cast<std::size_t>(sample.residuals));
       if (refresh_exact_weights(sample, tilt, values.data()) &&
-          whitened_exact_jacobian(sample, tilt, values.data(), residuals.data(), jacobian))
+          exact_defined(sample, tilt, values.data()))
         problem.exact.push_back(std::move(sample));
     }
   }
@@ -262,7 +260,7 @@ Problem build_problem(const std::vector<StateModel>& states,
     // state whose contacts give no rows at all (the peg's c4) has nothing
     // else, so it takes part by them whatever the setting, but not beside a
     // free tilt (not combined in this version, refinement.cpp).
-    const bool rowless = only_exact_conditions(state, *est);
+    const bool rowless = state.only_exact_conditions();
     if (rowless && !options.exact_conditions && tilt.any_free()) {
       problem.notes.push_back("state " + state.name +
                               " left out: it has only exact conditions, which are not combined "

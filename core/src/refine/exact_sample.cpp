@@ -21,17 +21,22 @@ PoseMatrix turned(const ExactSample& s, const TiltModel& tilt, const PoseMatrix&
   return tilted_pose(pose, angles, tilt.pivot);
 }
 
-// The raw residuals of every contact at `pose` (already turned).
 bool raw_residuals(const ExactSample& s, const PoseMatrix& pose, const double* v, double* out) {
+  return exact_residuals(*s.state, s.slots, pose, v, out);
+}
+
+}  // namespace
+
+bool exact_residuals(const StateModel& state, const std::vector<std::vector<std::size_t>>& slots,
+                     const PoseMatrix& pose, const double* v, double* out) {
   const PoseView view = pose.view();
   double parameters[kMaxExactParameters];  // the registry refuses more
   Eigen::Index at = 0;
-  for (std::size_t c = 0; c < s.state->contacts.size(); ++c) {
-    const BoundContact& contact = s.state->contacts[c];
-    const std::vector<std::size_t>& slots = s.slots[c];
-    for (std::size_t j = 0; j < slots.size(); ++j) parameters[j] = v[slots[j]];
+  for (std::size_t c = 0; c < state.contacts.size(); ++c) {
+    const BoundContact& contact = state.contacts[c];
+    for (std::size_t j = 0; j < slots[c].size(); ++j) parameters[j] = v[slots[c][j]];
     const auto count = static_cast<std::size_t>(contact.descriptor().exact_residual_count);
-    if (!contact.model->exact_residual(view, std::span<const double>(parameters, slots.size()),
+    if (!contact.model->exact_residual(view, std::span<const double>(parameters, slots[c].size()),
                                        std::span<double>(out + at, count)))
       return false;
     for (std::size_t i = 0; i < count; ++i)
@@ -41,7 +46,11 @@ bool raw_residuals(const ExactSample& s, const PoseMatrix& pose, const double* v
   return true;
 }
 
-}  // namespace
+bool exact_defined(const ExactSample& s, const TiltModel& tilt, const double* v) {
+  std::vector<double> r(static_cast<std::size_t>(s.residuals));
+  Eigen::MatrixXd jacobian;
+  return whitened_exact_jacobian(s, tilt, v, r.data(), jacobian);
+}
 
 bool whitened_exact(const ExactSample& s, const TiltModel& tilt, const double* v, double* out,
                     bool at_weight_pose) {

@@ -10,6 +10,16 @@
 
 namespace contactid::refinement {
 
+/// The raw residuals of every contact of `state` at `pose` (turned already),
+/// contact c reading v[slots[c][j]] as its j-th exact parameter; false where
+/// one is undefined or not finite. The segmentation's exact scores use it too.
+bool exact_residuals(const StateModel& state, const std::vector<std::vector<std::size_t>>& slots,
+                     const PoseMatrix& pose, const double* v, double* out);
+
+/// Whether s's conditions and their parameter derivatives can be evaluated
+/// at its measured pose at the values `v` (the Ceres cost needs both).
+bool exact_defined(const ExactSample& s, const TiltModel& tilt, const double* v);
+
 /// W (r - shift) at the values `v` of s.blocks (one each), at the sample's
 /// measured pose or (`at_weight_pose`) at the pose its neighbours predict;
 /// false where a contact's condition is undefined there.

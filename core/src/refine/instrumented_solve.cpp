@@ -69,7 +69,7 @@ Sums accumulate(const Problem& problem, const std::vector<double>& values, doubl
   // is their Jacobian at the pose the neighbours predict, where the weights
   // are taken: the Jacobian at the measured pose moves with the sample's own
   // noise, and so biases the least squares as the rows' A does (c4: the peg
-  // and hole radius +0.4 std at 0.05 mm, docs/accuracy.md).
+  // and hole radius +0.26 std at 0.05 mm over 100 seeds, docs/accuracy.md).
   Eigen::VectorXd e, at_weight;
   Eigen::MatrixXd JA, JZ;
   for (const ExactSample& s : problem.exact) {

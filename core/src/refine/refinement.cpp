@@ -126,12 +126,9 @@ void refresh_weights(Problem& problem, const std::vector<double>& values) {
 // first evaluation. Returns how many samples went.
 std::size_t retire_undefined(Problem& problem, const std::vector<double>& values) {
   std::size_t samples = 0;
-  Eigen::MatrixXd J;
   for (refinement::ExactSample& e : problem.exact) {
-    if (e.retired) continue;
-    std::vector<double> r(static_cast<std::size_t>(e.residuals));
-    if (refinement::whitened_exact_jacobian(
-            e, problem.tilt, refinement::exact_block_values(e, values).data(), r.data(), J))
+    if (e.retired || refinement::exact_defined(e, problem.tilt,
+                                               refinement::exact_block_values(e, values).data()))
       continue;
     e.retired = true;
     ++samples;
@@ -648,7 +645,7 @@ RefinementResult refine_model(const std::vector<StateModel>& states,
 // A state with segments in `start` that has only exact conditions (c4).
 bool rowless(const StateModel& state, const EstimationResult& start) {
   for (const StateEstimate& e : start.states)
-    if (e.state == state.name) return only_exact_conditions(state, e);
+    if (e.state == state.name) return !e.segments.empty() && state.only_exact_conditions();
   return false;
 }
 

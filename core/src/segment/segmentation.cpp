@@ -71,7 +71,7 @@ std::vector<FixedValues> known_globals(const SegmentationSetup& setup,
   for (std::size_t s = 0; s < setup.states.size(); ++s) {
     const StateModel& state = setup.states[s];
     if (by_exact[s]) {
-      for (const auto& name : exact_parameter_names(state)) {
+      for (const auto& name : state.exact_parameters()) {
         const auto it = estimate.parameters.find(name);
         if (it == estimate.parameters.end() || !std::isfinite(it->second.value)) continue;
         fixed[s].values[name] = it->second.value;
@@ -268,7 +268,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   std::vector<unsigned char> by_exact(S, 0);
   if (!paper)
     for (std::size_t s = 0; s < S; ++s)
-      by_exact[s] = scored_by_exact_conditions(setup.states[s], poses);
+      by_exact[s] = setup.states[s].only_exact_conditions();
   std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
   std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
   std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices

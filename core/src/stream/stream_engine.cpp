@@ -9,7 +9,6 @@
 #include "contactid/errors.hpp"
 #include "contactid/estimate/labelled_estimation.hpp"
 #include "contactid/estimate/task_options.hpp"
-#include "contactid/segment/exact_scores.hpp"
 
 namespace contactid::stream {
 namespace {
@@ -86,12 +85,12 @@ void StreamEngine::start(const PoseNoise& noise) {
   noise_ = noise;
   const std::size_t S = setup_.states.size();
   state_contacts_.assign(S, {});
-  by_exact_.assign(S, 0);
+  exact_scorers_.assign(S, std::nullopt);
   for (std::size_t s = 0; s < S; ++s) {
     const auto& contacts = setup_.states[s].contacts;
     if (contacts.empty()) continue;
-    if (scored_by_exact_conditions(setup_.states[s])) {
-      by_exact_[s] = 1;
+    if (setup_.states[s].only_exact_conditions()) {
+      exact_scorers_[s].emplace(setup_.states[s], setup_.fixed[s], noise, setup_.scores);
       continue;
     }
     scorers_[s].emplace(setup_.states[s], setup_.fixed[s], noise, setup_.scores);
@@ -114,11 +113,9 @@ void StreamEngine::score(const PoseMatrix& pose) {
     contact_sensitivity(setup_.states[contacts_[u].first].contacts[contacts_[u].second], pose,
                         sensitivities_[u]);
   for (std::size_t s = 0; s < scorers_.size(); ++s) {
-    if (by_exact_[s]) {
-      scores_[s] = exact_condition_scores(setup_.states[s], std::span<const PoseMatrix>(&pose, 1),
-                                          setup_.fixed[s], *noise_, setup_.scores)
-                       .score.front();
-      within_cap_[s] = 0;
+    if (exact_scorers_[s]) {
+      scores_[s] = exact_scorers_[s]->score(pose);
+      within_cap_[s] = 0;  // no rows to estimate from
       continue;
     }
     if (!scorers_[s]) continue;  // free: the reference, score 0

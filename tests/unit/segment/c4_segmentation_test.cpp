@@ -33,14 +33,13 @@ std::size_t index_of(const std::vector<StateModel>& states, const std::string& n
   return states.size();
 }
 
-TEST(C4Segmentation, OnlyAStateWithoutRowsIsScoredByItsExactConditions) {
+TEST(C4Segmentation, OnlyAStateWithoutUnknownsIsScoredByItsExactConditions) {
+  // Every contact of the peg has an exact condition; only c4 has no
+  // unknowns for rows to determine.
   const TaskConfig task = test::task_with_c4();
   const std::vector<StateModel> states = test::task_states(task);
-  const auto sim = sim::simulate(probing(1));
-  const std::vector<std::vector<PoseMatrix>> poses = {to_matrices(sim.trajectory)};
-  for (const StateModel& s : states)
-    EXPECT_EQ(scored_by_exact_conditions(s, poses), s.name == "c4") << s.name;
-  EXPECT_EQ(exact_parameter_names(states[index_of(states, "c4")]),
+  for (const StateModel& s : states) EXPECT_EQ(s.only_exact_conditions(), s.name == "c4") << s.name;
+  EXPECT_EQ(states[index_of(states, "c4")].exact_parameters(),
             (std::vector<std::string>{"peg_radius", "peg_length", "surface_height", "hole_center_x",
                                       "hole_center_y", "hole_radius"}));
 }

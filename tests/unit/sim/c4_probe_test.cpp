@@ -109,9 +109,10 @@ TEST(SimC4Probe, ItIsOffByDefaultAndLeavesTheInsertionAsItWas) {
   SimConfig c;
   c.insertions = 2;
   const SimResult plain = simulate(c);
+  const auto runs = test::label_runs(plain.trajectory);
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), "c4"), 0);
   c.c4_duration = 1.0;
   const SimResult probed = simulate(c);
-  ASSERT_EQ(plain.truth.segments.back().state, "free");
   // The insertions' own phases are the same motion, shifted in time.
   const auto c1_of = [](const SimResult& r) {
     for (const auto& s : r.truth.segments)

@@ -5,7 +5,6 @@
 
 #include <cstdio>
 
-#include "contactid/segment/exact_scores.hpp"
 #include "contactid/stream/stream_engine.hpp"
 #include "peg_support.hpp"
 
@@ -28,8 +27,8 @@ Decisions stream_probes(bool prior) {
   setup.noise = PoseNoise{5e-5, 0.05 * sim::kDeg, 0};
   for (std::size_t s = 0; prior && s < setup.states.size(); ++s) {
     const StateModel& state = setup.states[s];
-    const auto names = scored_by_exact_conditions(state) ? exact_parameter_names(state)
-                                                         : state.global_parameters();
+    const auto names =
+        state.only_exact_conditions() ? state.exact_parameters() : state.global_parameters();
     for (const auto& name : names) {
       setup.fixed[s].values[name] = test::truth(sim, name);
       setup.fixed[s].covariance[name][name] = 1e-12;

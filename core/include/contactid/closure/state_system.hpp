@@ -24,6 +24,15 @@ struct StateModel {
   std::vector<std::string> global_parameters() const;
   /// Local unknowns of one segment: the contacts' local_names() concatenated.
   std::vector<std::string> local_unknowns() const;
+  /// Every contact has an exact condition (ContactModel::exact_residual) and
+  /// the state has no unknowns at all (no global parameters, no window
+  /// constants) for rows to determine: the peg's c4, the tip rim on the hole
+  /// rim. The segmentation and the stream score such a state by its exact
+  /// conditions, the two passes skip it, the refinement uses them.
+  bool only_exact_conditions() const;
+  /// The global parameters the contacts' exact conditions read, each once, in
+  /// the order of first use.
+  std::vector<std::string> exact_parameters() const;
 };
 
 /// A run of consecutive samples; sample_ids are global ids used to cluster rows.

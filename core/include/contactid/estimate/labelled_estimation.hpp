@@ -58,11 +58,6 @@ struct StateEstimate {
   std::vector<DerivedEstimate> derived;
 };
 
-/// True when the state's segments gave no rows at all and each of its
-/// contacts has an exact condition (the peg's c4): no two-pass estimate, by
-/// design; the segmentation and the refinement use the exact conditions.
-bool only_exact_conditions(const StateModel& state, const StateEstimate& estimate);
-
 struct EnvironmentPoint {
   std::string state;
   std::string contact;

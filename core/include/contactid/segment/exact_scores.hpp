@@ -1,7 +1,7 @@
-// Per-sample evidence for a state whose contacts give no rows and only an
-// exact condition (ContactModel::exact_residual): the peg's c4, the tip rim
-// on the hole rim, where two circles touch at a point the pose does not
-// locate. Nothing about such a contact can be fitted in a window, so it is
+// Per-sample evidence for a state with only exact conditions
+// (StateModel::only_exact_conditions, ContactModel::exact_residual): the
+// peg's c4, the tip rim on the hole rim, where two circles touch at a point
+// the pose does not locate. Nothing about such a contact can be fitted in a window, so it is
 // judged by its condition at the global parameters the segmentation loop has
 // estimated from the other states. The residuals r of the state's contacts
 // at the sample's pose are whitened by the covariance the pose noise gives
@@ -16,8 +16,8 @@
 // contact cannot hold there, or cannot be told from the data.
 #pragma once
 
+#include <Eigen/Core>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "contactid/closure/state_system.hpp"
@@ -26,25 +26,34 @@
 
 namespace contactid {
 
-/// True when every contact of `state` has an exact condition and none gives
-/// rows at any of `poses` (contact_rows declines them all): the state is then
-/// scored by exact_condition_scores. A state without contacts is not.
-bool scored_by_exact_conditions(const StateModel& state,
-                                std::span<const std::vector<PoseMatrix>> poses);
+/// The scores of one state with StateModel::only_exact_conditions() at the
+/// values held fixed, set up once (what the conditions read, their values
+/// and covariance, the noise's factor), for a whole input or, in a stream,
+/// one sample at a time.
+class ExactConditionScorer {
+ public:
+  ExactConditionScorer(const StateModel& state, const FixedValues& fixed, const PoseNoise& noise,
+                       const ScoreSettings& settings);
 
-/// The same rule for a stream, which cannot look at every pose first: every
-/// contact has an exact condition and the state has no unknowns at all (no
-/// global parameters, no window constants) for rows to determine. For the
-/// peg's c4 the two agree.
-bool scored_by_exact_conditions(const StateModel& state);
+  /// The sample's score as above; fills residual_std and accepted when
+  /// given (the sample's RMS whitened residual and its chi^2 test at 99.9%).
+  double score(const PoseMatrix& pose, double* residual_std = nullptr,
+               unsigned char* accepted = nullptr) const;
 
-/// The global parameters the contacts' exact conditions read, each once, in
-/// the order of first use.
-std::vector<std::string> exact_parameter_names(const StateModel& state);
+ private:
+  StateModel state_;                             // a copy: a copied stream engine keeps whole
+  std::vector<std::vector<std::size_t>> slots_;  ///< per contact: into the values
+  Eigen::Index residuals_ = 0;
+  bool known_ = false;  ///< every value the conditions read is held fixed
+  Eigen::VectorXd values_;
+  Eigen::MatrixXd values_covariance_;
+  Eigen::Matrix<double, 6, 6> factor_;
+  double log_kappa_, shrink_, cap_, worst_;
+};
 
-/// Scores as above. Window diagnostics: residual_std is the sample's RMS
-/// whitened residual, accepted its chi^2 test at 99.9%; r2 and condition are
-/// NaN (there is no window fit).
+/// Scores over an input. Window diagnostics: residual_std and accepted as
+/// ExactConditionScorer::score gives them; r2 and condition are NaN (there
+/// is no window fit).
 StateScores exact_condition_scores(const StateModel& state, std::span<const PoseMatrix> poses,
                                    const FixedValues& fixed, const PoseNoise& noise,
                                    const ScoreSettings& settings);

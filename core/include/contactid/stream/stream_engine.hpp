@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "contactid/segment/exact_scores.hpp"
 #include "contactid/segment/segmentation.hpp"
 #include "contactid/stream/causal_scorer.hpp"
 #include "contactid/stream/forward_filter.hpp"
@@ -111,9 +112,9 @@ class StreamEngine {
   bool noise_estimated_ = false;
   std::vector<PoseMatrix> warm_up_;
   std::vector<std::optional<CausalStateScorer>> scorers_;
-  // Per state: scored by its exact conditions (segment/exact_scores.hpp),
+  // Per state with only exact conditions (segment/exact_scores.hpp): scored
   // one sample at a time at the prior's values, with no rows to estimate from.
-  std::vector<unsigned char> by_exact_;
+  std::vector<std::optional<ExactConditionScorer>> exact_scorers_;
   // The distinct contacts of all states (c2 and c3 also make up c23): each
   // one's rows and pose derivatives are evaluated once per sample, and every
   // state that has it is assembled from them.
