@@ -93,7 +93,8 @@ BENCHMARK(BM_StreamLatencyGlobalsFixed)->Unit(benchmark::kMicrosecond);
 
 // A dependent chain of square roots: no memory traffic, no branches that
 // depend on data, the same instructions every call. The argument is the
-// chain's length: 2450 takes about the stream's median on this machine.
+// chain's length: 1870 takes about the stream's median on this machine
+// (2450 did before the moving windows' block reflections, 2026-12-24).
 void BM_TimingFloor(benchmark::State& st) {
   const auto steps = static_cast<int>(st.range(0));
   Latencies latencies;
@@ -106,7 +107,7 @@ void BM_TimingFloor(benchmark::State& st) {
   }
   latencies.report(st);
 }
-BENCHMARK(BM_TimingFloor)->Arg(2450)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TimingFloor)->Arg(1870)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace contactid

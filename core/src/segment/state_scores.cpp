@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +9,7 @@
 #include "chi2_acceptance.hpp"
 #include "contactid/segment/state_rows.hpp"
 #include "contactid/solve/solve.hpp"
+#include "contactid/window/small_svd.hpp"
 
 namespace contactid {
 namespace {
@@ -53,10 +53,13 @@ BlockFit fit_block(const Eigen::Ref<const Eigen::MatrixXd>& A,
   fit.x = qr.solve(b).cwiseQuotient(scale);
   fit.chi2 = (b - A * fit.x).squaredNorm();
   const Eigen::Index r = std::min<Eigen::Index>(k, As.rows());
-  const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(r, k).triangularView<Eigen::Upper>();
-  const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(R).singularValues();
-  fit.condition = s(s.size() - 1) > 0.0 && r == k ? s(0) / s(s.size() - 1)
-                                                  : std::numeric_limits<double>::infinity();
+  // Fewer rows than unknowns: s_min is 0.
+  if (r == k) {
+    const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(k, k).triangularView<Eigen::Upper>();
+    fit.condition = window::condition_number(R);
+  } else {
+    fit.condition = std::numeric_limits<double>::infinity();
+  }
   return fit;
 }
 

@@ -45,9 +45,10 @@ void SlidingWindowQR::build_suffix(std::size_t block, std::size_t sample) {
   const auto n = static_cast<std::size_t>(unknowns_ + 1);
   const std::size_t end =
       sample + 1 < block_size_ ? rows.sample_begin[sample + 1] : rows.kinds.size();
-  for (std::size_t r = rows.sample_begin[sample]; r < end; ++r)
-    f.add_row(std::span<const double>(rows.values.data() + r * n, n), rows.kinds[r]);
-  rows_rotated_ += end - rows.sample_begin[sample];
+  const std::size_t begin = rows.sample_begin[sample];
+  f.add_row_block(std::span<const double>(rows.values.data() + begin * n, (end - begin) * n),
+                  std::span<const int>(rows.kinds.data() + begin, end - begin));
+  rows_rotated_ += end - begin;
 }
 
 void SlidingWindowQR::push(const Eigen::Ref<const Eigen::MatrixXd>& A,
@@ -60,19 +61,21 @@ void SlidingWindowQR::push(const Eigen::Ref<const Eigen::MatrixXd>& A,
   rows_rotated_ = 0;
   BlockRows& rows = rows_[block % 2];
   const auto n = static_cast<std::size_t>(unknowns_ + 1);
-  rows.sample_begin.push_back(rows.kinds.size());
+  const std::size_t begin = rows.kinds.size();
+  rows.sample_begin.push_back(begin);
   for (Eigen::Index i = 0; i < A.rows(); ++i) {
     const std::size_t first = rows.values.size();
     rows.values.resize(first + n);
     for (Eigen::Index j = 0; j < unknowns_; ++j)
       rows.values[first + static_cast<std::size_t>(j)] = A(i, j);
     rows.values[first + n - 1] = b(i);
-    const int kind = track_kinds_ ? kinds[static_cast<std::size_t>(i)] : -1;
-    rows.kinds.push_back(kind);
-    const std::span<const double> row(rows.values.data() + first, n);
-    prefix_.add_row(row, kind);
-    if (block > 0) ext_.add_row(row, kind);
+    rows.kinds.push_back(track_kinds_ ? kinds[static_cast<std::size_t>(i)] : -1);
   }
+  const auto m = static_cast<std::size_t>(A.rows());
+  const std::span<const double> sample_rows(rows.values.data() + begin * n, m * n);
+  const std::span<const int> sample_kinds(rows.kinds.data() + begin, m);
+  prefix_.add_row_block(sample_rows, sample_kinds);
+  if (block > 0) ext_.add_row_block(sample_rows, sample_kinds);
   rows_rotated_ += static_cast<std::size_t>(A.rows()) * (block > 0 ? 2 : 1);
   // Newest first, one per push: block - 1's last suffix at this block's
   // first push, its whole factor at the last.

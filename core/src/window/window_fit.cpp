@@ -1,13 +1,13 @@
 #include "contactid/window/window_fit.hpp"
 
 #include <Eigen/QR>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "contactid/window/sliding_window.hpp"
+#include "contactid/window/small_svd.hpp"
 
 namespace contactid::window {
 namespace {
@@ -68,8 +68,7 @@ WindowFit fit_window(const RowFactor& factor, double rank_threshold) {
     // first (|R_11| = 1): below 1 / rank_threshold the rank is full, the
     // basic solution is the unique one and back substitution on the
     // triangle gives it without the pivoted QR.
-    const UnknownVector s = Eigen::JacobiSVD<SmallMatrix>(S).singularValues();
-    fit.condition = s(k - 1) > 0.0 ? s(0) / s(k - 1) : inf;
+    fit.condition = condition_number(S);
     if (fit.condition * rank_threshold < 1.0) {
       fit.rank = k;
       fit.x = S.triangularView<Eigen::Upper>().solve(rhs).cwiseQuotient(scale);

@@ -92,6 +92,64 @@ TEST(RowFactor, MergingEqualsAddingTheRowsAndPoolsTheKindMoments) {
   EXPECT_NEAR(all.centred_total_sum_of_squares(), sst, 1e-12 * sst);
 }
 
+// A full-rank [A b] has one upper triangle with a positive diagonal whose
+// T^T T is [A b]^T [A b]: Eigen's Householder R with its rows' signs turned.
+// Rows one at a time (Givens), in blocks of a sample's rows (one reflection
+// per column), and two factors merged (a triangular block) must all give it,
+// with graded columns and rows of mixed sizes, and kinds that do not change it.
+TEST(RowFactor, RowsBlocksAndMergesGiveTheUniqueTriangle) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> n01;
+  for (const Eigen::Index k : {1, 3, 7, 12}) {
+    const Eigen::Index m = 6 * (k + 1);
+    Eigen::MatrixXd Ab(m, k + 1);
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = 0; j <= k; ++j)
+        Ab(i, j) = n01(rng) * std::pow(10.0, -0.5 * static_cast<double>(j)) *
+                   (i % 5 == 0 ? 1e3 : 1.0);  // every fifth row far larger
+    Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(Ab)
+                            .matrixQR()
+                            .topRows(k + 1)
+                            .triangularView<Eigen::Upper>();
+    for (Eigen::Index i = 0; i <= k; ++i)
+      if (R(i, i) < 0.0) R.row(i) *= -1.0;
+    const Eigen::MatrixXd A = Ab.leftCols(k);
+    const Eigen::VectorXd b = Ab.col(k);
+
+    RowFactor by_row(k), by_block(k), first(k), second(k);
+    std::vector<double> row(static_cast<std::size_t>(k + 1));
+    for (Eigen::Index i = 0; i < m; ++i) {
+      for (Eigen::Index j = 0; j <= k; ++j) row[static_cast<std::size_t>(j)] = Ab(i, j);
+      by_row.add_row(row, -1);
+    }
+    // Blocks of 1-4 rows, as samples bring them.
+    for (Eigen::Index i = 0, size = 1; i < m; i += size, size = size % 4 + 1) {
+      const Eigen::Index rows = std::min(size, m - i);
+      std::vector<double> values;
+      for (Eigen::Index r = i; r < i + rows; ++r)
+        for (Eigen::Index j = 0; j <= k; ++j) values.push_back(Ab(r, j));
+      const std::vector<int> kinds(static_cast<std::size_t>(rows), 1);
+      by_block.add_row_block(values, kinds);
+    }
+    const Eigen::Index half = m / 2;
+    first.add_rows(A.topRows(half), b.head(half), {});
+    second.add_rows(A.bottomRows(m - half), b.tail(m - half), {});
+    first.merge(second);
+
+    for (const RowFactor* f : {&by_row, &by_block, &first}) {
+      EXPECT_EQ(f->rows(), static_cast<std::size_t>(m));
+      const Eigen::MatrixXd T = f->triangle();
+      EXPECT_TRUE(T.isUpperTriangular());
+      EXPECT_TRUE((T.diagonal().array() >= 0.0).all());
+      // Entry by entry, relative to its row of R (each row is determined to
+      // about eps cond relative to its own norm).
+      for (Eigen::Index i = 0; i <= k; ++i)
+        EXPECT_LT((T.row(i) - R.row(i)).norm(), 1e-11 * R.row(i).norm())
+            << "k " << k << " row " << i;
+    }
+  }
+}
+
 TEST(RowFactor, RefusesSizesItCannotHold) {
   EXPECT_THROW(RowFactor(window::kMaxUnknowns + 1), std::invalid_argument);
   RowFactor f(2);

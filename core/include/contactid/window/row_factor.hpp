@@ -4,9 +4,13 @@
 // kind the count, mean and centred sum of squares of b (for R^2 centred per
 // kind, DESIGN.md section 4).
 //
-// Rows are added with Givens rotations and two factors are merged the same
-// way, so a factor is always the result of an orthogonal (backward-stable)
-// reduction of exactly its own rows: nothing is ever subtracted out, which is
+// Rows are added by Householder reflections, one per column for a whole
+// block of rows (a sample's rows, or another factor's triangle when two are
+// merged): the same arithmetic as a Givens rotation per row and column, but
+// one square root and division per column and block instead of per row, which
+// is what bounded its speed (each waits for the one before). A factor is
+// always the result of an orthogonal (backward-stable) reduction of exactly
+// its own rows: nothing is ever subtracted out, which is
 // what keeps the moving window (sliding_window.hpp) exact over any stream
 // length. The per-kind moments use Welford's update and Chan's merge, which
 // do not cancel the way sum(b^2) - n mean^2 does.
@@ -56,6 +60,10 @@ class RowFactor {
   /// Adds one row [a^T beta] (unknowns + 1 values) of kind `kind`, or of no
   /// kind when kind < 0. \throw std::invalid_argument as add_rows.
   void add_row(std::span<const double> row_with_b, int kind);
+  /// Adds kinds.size() rows stored one after the other, unknowns + 1 values
+  /// each, row i of kind kinds[i] (< 0: none), as one block.
+  /// \throw std::invalid_argument as add_rows.
+  void add_row_block(std::span<const double> rows_with_b, std::span<const int> kinds);
   /// Adds the rows that `other` stands for (its triangular factor and moments).
   void merge(const RowFactor& other);
   /// Back to no rows, keeping the number of unknowns.
@@ -71,9 +79,12 @@ class RowFactor {
   const KindMoments& kind(int k) const { return kinds_[static_cast<std::size_t>(k)]; }
 
  private:
-  // Rotates one row (length unknowns + 1, zero before column `first`) into
-  // the triangle.
-  void rotate_in(double* row, Eigen::Index first);
+  // Rows reduced by one reflection per column (a sample has a few).
+  static constexpr std::size_t kBlockRows = 8;
+  // Reduces [triangle; block] to the triangle, m rows of unknowns + 1 values;
+  // `triangular`: row i of the block is zero before column i. The block is
+  // overwritten.
+  void reflect_in(double* block, Eigen::Index m, bool triangular);
 
   Eigen::Index unknowns_ = 0;
   std::size_t rows_ = 0;
