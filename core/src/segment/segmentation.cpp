@@ -197,13 +197,26 @@ std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
   const auto stretches = support_stretches(poses, W, setup.proposal_support_windows);
   support_samples = 0;
   for (const auto& stretch : stretches) support_samples += stretch.size();
-  parallel_for(proposals.size(), setup.estimation.threads, [&](std::size_t j) {
-    Proposal& p = proposals[j];
-    for (const auto& stretch : stretches)
-      for (double v :
-           likelihood_scores(setup.states[p.state], stretch, p.values, noise, setup.scores).score)
-        p.support += std::max(v, 0.0);
-  });
+  // What the scores read from the poses alone is the same for every proposal
+  // of a state: built once per state and stretch, one state at a time (at
+  // 1 kHz that is ~200 MB for c23 over the 120,000 samples of support).
+  for (std::size_t s = 0; s < setup.states.size(); ++s) {
+    std::vector<std::size_t> of_state;
+    for (std::size_t j = 0; j < proposals.size(); ++j)
+      if (proposals[j].state == s) of_state.push_back(j);
+    if (of_state.empty()) continue;
+    const StateModel& state = setup.states[s];
+    std::vector<PoseRowsForScoring> rows(stretches.size());
+    parallel_for(stretches.size(), setup.estimation.threads,
+                 [&](std::size_t t) { rows[t] = pose_rows_for_scoring(state, stretches[t]); });
+    parallel_for(of_state.size(), setup.estimation.threads, [&](std::size_t q) {
+      Proposal& p = proposals[of_state[q]];
+      for (std::size_t t = 0; t < stretches.size(); ++t)
+        for (double v :
+             likelihood_scores(state, stretches[t], p.values, noise, setup.scores, &rows[t]).score)
+          p.support += std::max(v, 0.0);
+    });
+  }
   std::vector<double> best(setup.states.size(), 0.0);
   for (auto& p : proposals)
     if (p.support > best[p.state]) {
@@ -267,8 +280,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   // The paper's acceptance test has no place for them: they stay rejected.
   std::vector<unsigned char> by_exact(S, 0);
   if (!paper)
-    for (std::size_t s = 0; s < S; ++s)
-      by_exact[s] = setup.states[s].only_exact_conditions();
+    for (std::size_t s = 0; s < S; ++s) by_exact[s] = setup.states[s].only_exact_conditions();
   std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
   std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
   std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "chi2_acceptance.hpp"
 #include "contactid/segment/state_rows.hpp"
@@ -178,9 +179,31 @@ std::size_t aligned_window_start(std::size_t i, std::size_t n, std::size_t windo
   return static_cast<std::size_t>(std::clamp<long>(first, 0, static_cast<long>(n - window)));
 }
 
+PoseRowsForScoring pose_rows_for_scoring(const StateModel& state,
+                                         std::span<const PoseMatrix> poses) {
+  PoseRowsForScoring out;
+  out.rows = state_rows(state, poses);
+  out.sensitive.resize(poses.size());
+  const StateColumns columns = state_columns(state);
+  std::vector<ContactSensitivity> sensitivities(state.contacts.size());
+  std::vector<const ContactSensitivity*> sensitivity_of(state.contacts.size());
+  for (std::size_t c = 0; c < state.contacts.size(); ++c) sensitivity_of[c] = &sensitivities[c];
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (out.rows.rows_of(i) == 0) continue;  // as likelihood_scores: not evaluated
+    for (std::size_t c = 0; c < state.contacts.size(); ++c)
+      contact_sensitivity(state.contacts[c], poses[i], sensitivities[c]);
+    assemble_pose_sensitive_rows(columns, sensitivity_of, out.sensitive[i]);
+  }
+  return out;
+}
+
 StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatrix> poses,
                               const FixedValues& fixed, const PoseNoise& noise,
-                              const ScoreSettings& settings) {
+                              const ScoreSettings& settings,
+                              const PoseRowsForScoring* precomputed) {
+  if (precomputed && (precomputed->sensitive.size() != poses.size() ||
+                      precomputed->rows.samples() != poses.size()))
+    throw std::invalid_argument("likelihood_scores: precomputed rows of other poses");
   const std::size_t n = poses.size();
   StateScores out = empty_scores(n);
   const double log_kappa = std::log(settings.outlier_scale);
@@ -200,7 +223,9 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   // Over a long log the state's rows are the largest thing here: A is held
   // once, in A_ext (free columns, then the fixed ones where they get a
   // prior), and once whitened.
-  StateRows rows = state_rows(state, poses);
+  StateRows own_rows;
+  if (!precomputed) own_rows = state_rows(state, poses);
+  const StateRows& rows = precomputed ? precomputed->rows : own_rows;
   const Columns cols = split_columns(rows.unknowns, fixed.values);
   Eigen::MatrixXd A_fixed = columns_of(rows.A, cols.fixed);
   const Eigen::VectorXd b = rows.b - A_fixed * cols.fixed_values;
@@ -217,7 +242,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   const auto free_count = static_cast<Eigen::Index>(cols.free.size());
   Eigen::MatrixXd A_ext(rows.A.rows(), free_count + nf);
   A_ext.leftCols(free_count) = columns_of(rows.A, cols.free);
-  rows.A.resize(0, 0);
+  own_rows.A.resize(0, 0);  // not needed any more: A_ext has it
   auto block_rows = [&](std::size_t first, std::size_t count) {
     return std::pair<Eigen::Index, Eigen::Index>{rows.offset[first],
                                                  rows.offset[first + count] - rows.offset[first]};
@@ -274,10 +299,13 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     if (ok) {
       const Eigen::VectorXd y =
           full_unknowns(reference[fitted_window_of(i, WindowAlignment::centered)]);
-      for (std::size_t c = 0; c < state.contacts.size(); ++c)
-        contact_sensitivity(state.contacts[c], poses[i], sensitivities[c]);
-      assemble_pose_sensitive_rows(columns, sensitivity_of, sensitive);
-      residual_covariance_of(sensitive, y, noise, m, J, C);
+      if (!precomputed) {
+        for (std::size_t c = 0; c < state.contacts.size(); ++c)
+          contact_sensitivity(state.contacts[c], poses[i], sensitivities[c]);
+        assemble_pose_sensitive_rows(columns, sensitivity_of, sensitive);
+      }
+      residual_covariance_of(precomputed ? precomputed->sensitive[i] : sensitive, y, noise, m, J,
+                             C);
       Eigen::LLT<Eigen::MatrixXd> llt;
       if (C.size() > 0) llt.compute(C);
       ok = C.size() > 0 && llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0;

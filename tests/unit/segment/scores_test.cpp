@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "contactid/segment/state_rows.hpp"
 #include "contactid/segment/state_scores.hpp"
@@ -15,6 +16,16 @@ namespace {
 
 sim::SimResult simulate_exact() {
   sim::SimConfig c;
+  return sim::simulate(c);
+}
+
+// The simulator's default insertion at 0.05 mm / 0.05 deg, and that noise.
+const PoseNoise kNoise{5e-5, 0.05 * sim::kDeg, 0};
+
+sim::SimResult simulate_noisy() {
+  sim::SimConfig c;
+  c.position_noise = kNoise.position_std;
+  c.orientation_noise = kNoise.orientation_std;
   return sim::simulate(c);
 }
 
@@ -66,12 +77,9 @@ TEST(ResidualCovariance, MatchesMonteCarloOfThePoseNoise) {
 }
 
 TEST(LikelihoodScores, TrueStateWithTrueParametersScoresNearTheMaximum) {
-  sim::SimConfig c;
-  c.position_noise = 5e-5;
-  c.orientation_noise = 0.05 * sim::kDeg;
-  const auto sim = sim::simulate(c);
+  const auto sim = simulate_noisy();
   const auto poses = to_matrices(sim.trajectory);
-  const PoseNoise noise{c.position_noise, c.orientation_noise, 0};
+  const PoseNoise noise = kNoise;
   FixedValues globals;
   for (const auto& [name, v] : sim.truth.parameters) globals.values[name] = v;
   const ScoreSettings settings;
@@ -109,15 +117,12 @@ TEST(LikelihoodScores, WindowsOfExcludedSamplesOnlyDetermineNothing) {
   // whole stretch of an exact log at 500 Hz): those windows have no rows.
   // They once handed an empty factor to the SVD, which read before its
   // first singular value and crashed now and then.
-  sim::SimConfig c;
-  c.position_noise = 5e-5;
-  c.orientation_noise = 0.05 * sim::kDeg;
-  const auto sim = sim::simulate(c);
+  const auto sim = simulate_noisy();
   auto poses = to_matrices(sim.trajectory);
   const std::size_t first = sim.truth.segments[1].first_index + 20;
   ASSERT_EQ(sim.truth.segments[1].state, "c1");
   for (std::size_t i = first; i < first + 100; ++i) poses[i].excluded = true;
-  const PoseNoise noise{c.position_noise, c.orientation_noise, 0};
+  const PoseNoise noise = kNoise;
   ScoreSettings settings;
   const StateScores scores = likelihood_scores(test::c1_tangent(), poses, {}, noise, settings);
   ASSERT_EQ(scores.score.size(), poses.size());
@@ -147,6 +152,50 @@ TEST(AlignedWindow, StartsWhereTheAlignmentSays) {
   EXPECT_EQ(aligned_window_start(50, 100, 30, WindowAlignment::leading), 50u);
   EXPECT_EQ(aligned_window_start(2, 100, 30, WindowAlignment::centered), 0u);
   EXPECT_EQ(aligned_window_start(99, 100, 30, WindowAlignment::leading), 70u);
+}
+
+// The loop's start scores every proposal of a state on rows built once
+// (pose_rows_for_scoring); that must change nothing, to the bit: every
+// state, globals fitted, fixed, and fixed with a covariance (prior rows),
+// with excluded samples (no rows) in the log.
+TEST(LikelihoodScores, PrecomputedPoseRowsGiveTheSameScoresToTheBit) {
+  const auto sim = simulate_noisy();
+  auto poses = to_matrices(sim.trajectory);
+  for (std::size_t i = 200; i < 210; ++i) poses[i].excluded = true;
+  const PoseNoise noise = kNoise;
+  FixedValues fixed, with_covariance;
+  for (const auto& [name, v] : sim.truth.parameters) {
+    fixed.values[name] = v + 1e-4;
+    with_covariance.values[name] = v;
+    with_covariance.covariance[name][name] = 1e-8;
+  }
+  ScoreSettings settings;
+  settings.window_stride = 3;
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i])))) return false;
+    return true;
+  };
+  for (const StateModel& state :
+       {test::c1_tangent(), test::c2_tangent(), test::c3_tangent(), test::c23_tangent()}) {
+    const PoseRowsForScoring rows = pose_rows_for_scoring(state, poses);
+    for (const FixedValues* values :
+         {&fixed, &with_covariance, static_cast<FixedValues*>(nullptr)}) {
+      const FixedValues none;
+      const FixedValues& v = values ? *values : none;
+      const StateScores direct = likelihood_scores(state, poses, v, noise, settings);
+      const StateScores reused = likelihood_scores(state, poses, v, noise, settings, &rows);
+      EXPECT_TRUE(same(direct.score, reused.score)) << state.name;
+      EXPECT_TRUE(same(direct.windows.r2, reused.windows.r2)) << state.name;
+      EXPECT_TRUE(same(direct.windows.condition, reused.windows.condition)) << state.name;
+      EXPECT_TRUE(same(direct.windows.residual_std, reused.windows.residual_std)) << state.name;
+    }
+  }
+  const PoseRowsForScoring short_rows =
+      pose_rows_for_scoring(test::c1_tangent(), std::span<const PoseMatrix>(poses).first(50));
+  EXPECT_THROW(likelihood_scores(test::c1_tangent(), poses, fixed, noise, settings, &short_rows),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -30,6 +30,7 @@
 
 #include "contactid/closure/state_system.hpp"
 #include "contactid/segment/pose_noise.hpp"
+#include "contactid/segment/state_rows.hpp"
 #include "contactid/task/task_config.hpp"
 
 namespace contactid {
@@ -74,11 +75,26 @@ struct FixedValues {
   std::map<std::string, std::map<std::string, double>> covariance;
 };
 
+/// What likelihood_scores reads from the poses alone, whatever the values
+/// fixed or fitted: the state's rows, and each sample's rows with their pose
+/// derivatives (the plugins' work, 7 contact_rows calls per contact and
+/// sample). The loop's start scores ~40 proposals of each state on the same
+/// stretches of the log (initial_globals), so it builds these once per
+/// stretch and state instead of once per proposal.
+struct PoseRowsForScoring {
+  StateRows rows;
+  std::vector<PoseSensitiveRows> sensitive;  ///< per sample; empty for a sample without rows
+};
+PoseRowsForScoring pose_rows_for_scoring(const StateModel& state,
+                                         std::span<const PoseMatrix> poses);
+
 /// Likelihood scores. Unknowns named in `fixed` take those values; the rest
-/// are fitted per window.
+/// are fitted per window. `precomputed`, if given, must be
+/// pose_rows_for_scoring(state, poses): the scores are then the same to the bit.
 StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatrix> poses,
                               const FixedValues& fixed, const PoseNoise& noise,
-                              const ScoreSettings& settings);
+                              const ScoreSettings& settings,
+                              const PoseRowsForScoring* precomputed = nullptr);
 
 /// The paper's acceptance test per aligned window.
 StateScores paper_scores(const StateModel& state, std::span<const PoseMatrix> poses,
