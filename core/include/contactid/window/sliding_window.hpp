@@ -13,7 +13,8 @@
 // Schneider 2017), in blocks of b = max(1, window / 2) consecutive samples:
 //   * the current block c is kept as its prefix factor (its samples so far),
 //     and as `ext`, the previous block's whole factor merged with that
-//     prefix, both updated by Givens rotations as each sample arrives;
+//     prefix, both updated as each sample arrives (its rows reflected in,
+//     row_factor.hpp);
 //   * the block before it, c - 1, has its rows stored, and at each push one
 //     of its suffix factors (samples i .. end of the block) is built from
 //     them, newest first, so that all b are ready when block c ends;
