@@ -179,21 +179,44 @@ std::size_t aligned_window_start(std::size_t i, std::size_t n, std::size_t windo
   return static_cast<std::size_t>(std::clamp<long>(first, 0, static_cast<long>(n - window)));
 }
 
+namespace {
+
+// One sample's rows with their pose derivatives (pose_sensitive_rows), the
+// contacts' buffers kept from sample to sample: no allocation once their
+// sizes are known.
+class SensitiveRowsAt {
+ public:
+  explicit SensitiveRowsAt(const StateModel& state)
+      : state_(state), columns_(state_columns(state)), sensitivities_(state.contacts.size()) {
+    for (const ContactSensitivity& c : sensitivities_) of_.push_back(&c);
+  }
+  SensitiveRowsAt(const SensitiveRowsAt&) = delete;  // of_ points into sensitivities_
+  SensitiveRowsAt& operator=(const SensitiveRowsAt&) = delete;
+
+  void operator()(const PoseMatrix& pose, PoseSensitiveRows& out) {
+    for (std::size_t c = 0; c < state_.contacts.size(); ++c)
+      contact_sensitivity(state_.contacts[c], pose, sensitivities_[c]);
+    assemble_pose_sensitive_rows(columns_, of_, out);
+  }
+
+ private:
+  const StateModel& state_;
+  StateColumns columns_;
+  std::vector<ContactSensitivity> sensitivities_;
+  std::vector<const ContactSensitivity*> of_;
+};
+
+}  // namespace
+
 PoseRowsForScoring pose_rows_for_scoring(const StateModel& state,
                                          std::span<const PoseMatrix> poses) {
   PoseRowsForScoring out;
   out.rows = state_rows(state, poses);
   out.sensitive.resize(poses.size());
-  const StateColumns columns = state_columns(state);
-  std::vector<ContactSensitivity> sensitivities(state.contacts.size());
-  std::vector<const ContactSensitivity*> sensitivity_of(state.contacts.size());
-  for (std::size_t c = 0; c < state.contacts.size(); ++c) sensitivity_of[c] = &sensitivities[c];
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (out.rows.rows_of(i) == 0) continue;  // as likelihood_scores: not evaluated
-    for (std::size_t c = 0; c < state.contacts.size(); ++c)
-      contact_sensitivity(state.contacts[c], poses[i], sensitivities[c]);
-    assemble_pose_sensitive_rows(columns, sensitivity_of, out.sensitive[i]);
-  }
+  SensitiveRowsAt sensitive_rows(state);
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    if (out.rows.rows_of(i) > 0)  // as likelihood_scores: not evaluated
+      sensitive_rows(poses[i], out.sensitive[i]);
   return out;
 }
 
@@ -287,10 +310,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   std::vector<unsigned char> usable(n, 0);
   std::vector<Eigen::Index> usable_rows(n + 1, 0);  // prefix sums
   // residual_covariance's values, its buffers kept from sample to sample.
-  const StateColumns columns = state_columns(state);
-  std::vector<ContactSensitivity> sensitivities(state.contacts.size());
-  std::vector<const ContactSensitivity*> sensitivity_of(state.contacts.size());
-  for (std::size_t c = 0; c < state.contacts.size(); ++c) sensitivity_of[c] = &sensitivities[c];
+  SensitiveRowsAt sensitive_rows(state);
   PoseSensitiveRows sensitive;
   Eigen::MatrixXd J, C;
   for (std::size_t i = 0; i < n; ++i) {
@@ -299,11 +319,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     if (ok) {
       const Eigen::VectorXd y =
           full_unknowns(reference[fitted_window_of(i, WindowAlignment::centered)]);
-      if (!precomputed) {
-        for (std::size_t c = 0; c < state.contacts.size(); ++c)
-          contact_sensitivity(state.contacts[c], poses[i], sensitivities[c]);
-        assemble_pose_sensitive_rows(columns, sensitivity_of, sensitive);
-      }
+      if (!precomputed) sensitive_rows(poses[i], sensitive);
       residual_covariance_of(precomputed ? precomputed->sensitive[i] : sensitive, y, noise, m, J,
                              C);
       Eigen::LLT<Eigen::MatrixXd> llt;

@@ -100,7 +100,7 @@ void RowFactor::add_row_block(std::span<const double> rows_with_b, std::span<con
                                 std::to_string(unknowns_) + " unknowns and b");
   for (const int kind : kinds)
     if (kind >= kMaxRowKinds)
-      throw std::invalid_argument("RowFactor::add_row: row kind " + std::to_string(kind) +
+      throw std::invalid_argument("RowFactor::add_row_block: row kind " + std::to_string(kind) +
                                   " outside [0, " + std::to_string(kMaxRowKinds) + ")");
   // In chunks of the stack buffer's rows: one reflection per column and chunk.
   std::array<double, kBlockRows*(kMaxUnknowns + 1)> block{};

@@ -12,8 +12,9 @@
 // in a round-robin order that makes each round's pairs independent of one
 // another and lets the processor overlap them. Nothing is allocated.
 //
-// Should a matrix not converge in kMaxSweeps sweeps (not seen; the sweeps a
-// window takes are 3-7), the values come from Eigen's JacobiSVD instead.
+// Should a matrix not converge in kMaxSweeps sweeps (not seen: the tests'
+// window-like triangles take 3-7 sweeps), the values come from Eigen's
+// JacobiSVD instead.
 #pragma once
 
 #include <Eigen/Core>
