@@ -164,15 +164,49 @@ class PairSearch {
   }
 
  private:
-  void score(const std::vector<std::array<double, 4>>& grid, std::optional<Scored>& best) {
-    std::vector<Scored> scored(grid.size());
-    parallel_for(grid.size(), setup_.estimation.threads, [&](std::size_t i) {
-      scored[i] = score_cell(one_thread_, poses_, rigid_, grid[i], about_);
-    });
-    for (Scored& s : scored) {
-      cells_.push_back(s.cell);
-      if (!best || better(s.cell, best->cell)) best = std::move(s);
+  // The cell of cells_ with these angles (to a micro-radian: a grid's sums
+  // of steps differ in the last bits), if any.
+  std::optional<std::size_t> scored_before(const std::array<double, 4>& a) const {
+    for (std::size_t i = 0; i < cells_.size(); ++i) {
+      bool same = true;
+      for (std::size_t k = 0; k < 4; ++k)
+        same = same && std::abs(cells_[i].angles[k] - a[k]) < 1e-6;
+      if (same) return i;
     }
+    return std::nullopt;
+  }
+
+  // The rounds' grids overlap (measured: up to half the cells of a both-tilt
+  // search had been scored before), so a cell scored before is taken from
+  // cells_, not run again. Its segmentation is not kept (a cell's is as long
+  // as the log): when one becomes the best and is plausible, which is all a
+  // best's outcome is used for, it is run once more.
+  void score(const std::vector<std::array<double, 4>>& grid, std::optional<Scored>& best) {
+    std::vector<std::optional<std::size_t>> before(grid.size());
+    std::vector<std::size_t> fresh;
+    for (std::size_t i = 0; i < grid.size(); ++i)
+      if (!(before[i] = scored_before(grid[i]))) fresh.push_back(i);
+    std::vector<Scored> scored(fresh.size());
+    parallel_for(fresh.size(), setup_.estimation.threads, [&](std::size_t f) {
+      scored[f] = score_cell(one_thread_, poses_, rigid_, grid[fresh[f]], about_);
+    });
+    bool best_is_old = false;
+    for (std::size_t i = 0, f = 0; i < grid.size(); ++i) {
+      if (before[i]) {
+        const TiltCell old = cells_[*before[i]];
+        if (best && !better(old, best->cell)) continue;
+        best = Scored{old, {}};
+        best_is_old = true;
+      } else {
+        Scored& s = scored[f++];
+        cells_.push_back(s.cell);
+        if (best && !better(s.cell, best->cell)) continue;
+        best = std::move(s);
+        best_is_old = false;
+      }
+    }
+    if (best_is_old && best->cell.plausible)
+      best = score_cell(one_thread_, poses_, rigid_, best->cell.angles, about_);
   }
 
   const SegmentationSetup& setup_;

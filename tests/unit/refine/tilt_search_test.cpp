@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -229,6 +230,15 @@ TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
   const TiltSearchResult search = search_tilt(setup, poses, options, g);
   ASSERT_TRUE(search.found) << search.note;
   EXPECT_GE(search.alternations, 1);
+  // The rounds' grids overlap (the environment's grid holds the grasp's best
+  // cell, the second searches hold the first's): each cell is run once.
+  for (std::size_t a = 0; a < search.cells.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b) {
+      double apart = 0.0;
+      for (std::size_t k = 0; k < 4; ++k)
+        apart = std::max(apart, std::abs(search.cells[a].angles[k] - search.cells[b].angles[k]));
+      EXPECT_GT(apart, 1e-6) << "cells " << b << " and " << a;
+    }
   EXPECT_GE(contact_agreement(search, s), 0.97);
   EXPECT_TRUE(search.outcome.estimate.circle);
   const char* const names[] = {"grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x",

@@ -61,7 +61,7 @@ struct TiltSearchResult {
   /// hold: the start for refine() with RefinementOptions::initial_tilt =
   /// `angles`.
   SegmentationOutcome outcome;
-  std::vector<TiltCell> cells;  ///< every cell tried, in the order tried
+  std::vector<TiltCell> cells;  ///< every cell tried, in the order tried, each once
   /// With both tilts searched: the rounds of searching each pair's grid
   /// again with the other held at its value, until neither moved, at most
   /// 2; 0 with one tilt.
