@@ -29,6 +29,7 @@ nlohmann::json tilt_search_json(const TiltSearchResult& search) {
   nlohmann::json j = {{"found", search.found},
                       {"note", search.note},
                       {"alternations", search.alternations},
+                      {"environment_first", search.environment_first},
                       {"polish_rounds", search.polish_rounds},
                       {"polished_without_lift_off", search.polished_without_lift_off},
                       {"cells", cells}};
@@ -46,6 +47,8 @@ void print_tilt_search(std::ostream& out, const TiltSearchResult& search) {
     out << "start at grasp (" << search.angles[0] * kDegrees << ", " << search.angles[1] * kDegrees
         << ") deg, environment (" << search.angles[2] * kDegrees << ", "
         << search.angles[3] * kDegrees << ") deg after "
+        << (search.environment_first ? "the environment's grid first (none of the grasp's fits), "
+                                     : "")
         << (search.alternations > 0
                 ? std::to_string(search.alternations) + " round(s) of searching each again, "
                 : std::string())

@@ -1,6 +1,7 @@
 #include "contactid/refine/tilt_search.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -352,15 +353,32 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
   PairSearch search(setup, poses, rigid, about, result.cells);
   std::optional<Scored> best;
   std::array<double, 4> angles{};
-  for (const std::size_t first : {std::size_t{0}, std::size_t{2}}) {
-    if (!(first == 2 ? options.environment : options.grasp)) continue;
-    best = search.run(first, angles, options);
-    if (!best->cell.plausible) {
-      result.note = std::string("no cell of the ") + (first == 2 ? "environment" : "grasp") +
-                    " tilt's grid gives a rigid model that fits (best: " + best->cell.failure + ")";
-      return result;
+  // Each pair's grid with the ones before it held at what they found; the
+  // first pair (0: grasp, 2: environment) whose grid has no plausible cell.
+  const auto search_in_order = [&](std::initializer_list<std::size_t> order) {
+    angles = {};
+    for (const std::size_t first : order) {
+      if (!(first == 2 ? options.environment : options.grasp)) continue;
+      best = search.run(first, angles, options);
+      if (!best->cell.plausible) return std::optional<std::size_t>(first);
+      angles = best->cell.angles;
     }
-    angles = best->cell.angles;
+    return std::optional<std::size_t>();
+  };
+  std::optional<std::size_t> failed = search_in_order({0, 2});
+  // A large hole tilt can leave no cell of the grasp's grid, the
+  // environment upright, that fits (both-tilt seed 122 of
+  // scripts/tilt_search_accuracy.py: a hole tilt of 2.85 deg; no plausible
+  // cell in 185), while the environment's grid with the grasp upright finds
+  // one: then that order.
+  if (failed == std::size_t{0} && options.environment) {
+    failed = search_in_order({2, 0});
+    result.environment_first = true;
+  }
+  if (failed) {
+    result.note = std::string("no cell of the ") + (*failed == 2 ? "environment" : "grasp") +
+                  " tilt's grid gives a rigid model that fits (best: " + best->cell.failure + ")";
+    return result;
   }
   // The grasp's grid was scored with the environment upright, so its cell can
   // absorb part of the environment's tilt (measured: the grasp 4.8 deg off and

@@ -341,6 +341,7 @@ TEST(RefinementCli, TheTiltSearchIsInResultJsonAndTheSummary) {
   EXPECT_EQ(search["cells"].size(), 41u);
   EXPECT_GE(search["polish_rounds"].get<int>(), 1);
   EXPECT_TRUE(search["polished_without_lift_off"].is_boolean()) << search.dump();
+  EXPECT_EQ(search["environment_first"], false) << search.dump();
   EXPECT_EQ(search["pivot"].size(), 3u);
   EXPECT_EQ(search["grasp_tilt_x"].get<double>(), 0.0);
   const json truth = read_json(truth_file)["parameters"];

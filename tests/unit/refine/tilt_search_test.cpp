@@ -251,6 +251,34 @@ TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
   expect_within_3_std(r, s, {names[0], names[1], names[2], names[3]});
 }
 
+TEST(TiltSearch, WhenNoCellOfTheGraspsGridFitsTheEnvironmentsIsSearchedFirst) {
+  // Grasp (1.50, 0.24) deg and a hole tilt of 2.85 deg, (-2.83, 0.37)
+  // (scripts/tilt_search_accuracy.py, both-tilt seed 122): with the
+  // environment upright no cell of the grasp's grid fits (185 cells), so the
+  // environment's grid comes first, with the grasp upright, then the grasp's.
+  // Without that order the search finds nothing (tried).
+  if (kSanitizedBuild) GTEST_SKIP() << "about 300 pipeline runs; the hole's search covers the code";
+  const sim::SimResult s = tilted(1.4987, 0.241, -2.8281, 0.3719, 122);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task(true, true);
+  const SegmentationSetup setup = setup_for(task);
+  RefinementOptions options = refinement_options(task);
+  TiltSearchOptions g = grid(3.0, 1.0);
+  g.environment = g.grasp = true;
+  const TiltSearchResult search = search_tilt(setup, poses, options, g);
+  ASSERT_TRUE(search.found) << search.note;
+  EXPECT_TRUE(search.environment_first);
+  EXPECT_GE(contact_agreement(search, s), 0.97);
+  const char* const names[] = {"grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x",
+                               "environment_tilt_y"};
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_LE(std::abs(search.angles[k] - truth(s, names[k])), 0.25 * sim::kDeg) << names[k];
+  options.initial_tilt = search.angles;
+  const RefinementResult r =
+      refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
+  expect_within_3_std(r, s, {names[0], names[1], names[2], names[3]});
+}
+
 TEST(TiltSearch, AStartInTiltedAxesStaysThereWhenTheTiltIsDropped) {
   // The start a search gives (two-pass in the tilted axes, initial_tilt at
   // the tilt), with a Cramér-Rao limit no run meets: the environment tilt is
