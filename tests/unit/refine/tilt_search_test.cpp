@@ -209,6 +209,22 @@ TEST(TiltSearch, CellsAreSegmentedWithoutTheLiftOff) {
   EXPECT_TRUE(search.outcome.estimate.circle);
 }
 
+// Every angle within 0.25 deg after a both-tilt search, and every parameter
+// and angle refined from there within 3 std.
+void expect_both_tilts_recovered(const TiltSearchResult& search, const sim::SimResult& s,
+                                 const SegmentationSetup& setup,
+                                 const std::vector<std::vector<PoseMatrix>>& poses,
+                                 RefinementOptions options) {
+  const char* const names[] = {"grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x",
+                               "environment_tilt_y"};
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_LE(std::abs(search.angles[k] - truth(s, names[k])), 0.25 * sim::kDeg) << names[k];
+  options.initial_tilt = search.angles;
+  const RefinementResult r =
+      refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
+  expect_within_3_std(r, s, {names[0], names[1], names[2], names[3]});
+}
+
 TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
   // Grasp (-1.12, 1.29) deg and hole (2.13, 0.33) deg (scripts/tilt_search_accuracy.py,
   // seed 118): the grasp's grid, scored with the environment upright, takes a cell
@@ -241,14 +257,7 @@ TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
     }
   EXPECT_GE(contact_agreement(search, s), 0.97);
   EXPECT_TRUE(search.outcome.estimate.circle);
-  const char* const names[] = {"grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x",
-                               "environment_tilt_y"};
-  for (std::size_t k = 0; k < 4; ++k)
-    EXPECT_LE(std::abs(search.angles[k] - truth(s, names[k])), 0.25 * sim::kDeg) << names[k];
-  options.initial_tilt = search.angles;
-  const RefinementResult r =
-      refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
-  expect_within_3_std(r, s, {names[0], names[1], names[2], names[3]});
+  expect_both_tilts_recovered(search, s, setup, poses, options);
 }
 
 TEST(TiltSearch, WhenNoCellOfTheGraspsGridFitsTheEnvironmentsIsSearchedFirst) {
@@ -269,14 +278,7 @@ TEST(TiltSearch, WhenNoCellOfTheGraspsGridFitsTheEnvironmentsIsSearchedFirst) {
   ASSERT_TRUE(search.found) << search.note;
   EXPECT_TRUE(search.environment_first);
   EXPECT_GE(contact_agreement(search, s), 0.97);
-  const char* const names[] = {"grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x",
-                               "environment_tilt_y"};
-  for (std::size_t k = 0; k < 4; ++k)
-    EXPECT_LE(std::abs(search.angles[k] - truth(s, names[k])), 0.25 * sim::kDeg) << names[k];
-  options.initial_tilt = search.angles;
-  const RefinementResult r =
-      refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
-  expect_within_3_std(r, s, {names[0], names[1], names[2], names[3]});
+  expect_both_tilts_recovered(search, s, setup, poses, options);
 }
 
 TEST(TiltSearch, AStartInTiltedAxesStaysThereWhenTheTiltIsDropped) {
