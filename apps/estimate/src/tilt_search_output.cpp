@@ -47,8 +47,9 @@ void print_tilt_search(std::ostream& out, const TiltSearchResult& search) {
     out << "start at grasp (" << search.angles[0] * kDegrees << ", " << search.angles[1] * kDegrees
         << ") deg, environment (" << search.angles[2] * kDegrees << ", "
         << search.angles[3] * kDegrees << ") deg after "
-        << (search.environment_first ? "the environment's grid first (none of the grasp's fits), "
-                                     : "")
+        << (search.environment_first
+                ? "the environment's grid first (the grasp's first led to nothing that fits), "
+                : "")
         << (search.alternations > 0
                 ? std::to_string(search.alternations) + " round(s) of searching each again, "
                 : std::string())

@@ -351,96 +351,120 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
 
   TiltSearchResult result;
   PairSearch search(setup, poses, rigid, about, result.cells);
-  std::optional<Scored> best;
-  std::array<double, 4> angles{};
-  // Each pair's grid with the ones before it held at what they found; the
-  // first pair (0: grasp, 2: environment) whose grid has no plausible cell.
-  const auto search_in_order = [&](std::initializer_list<std::size_t> order) {
-    angles = {};
+  const bool both = options.environment && options.grasp;
+
+  // One order of the pairs (0: grasp, 2: environment): each pair's grid with
+  // the ones before it held at what they found, the alternations, the pivot
+  // and the polish. Without `found`, `note` says why.
+  struct Attempt {
+    bool found = false;
+    std::string note;
+    int alternations = 0;
+    bool without_lift_off = false;
+    Polished polished;
+  };
+  const auto attempt = [&](std::initializer_list<std::size_t> order) {
+    Attempt out;
+    std::optional<Scored> best;
+    std::array<double, 4> angles{};
     for (const std::size_t first : order) {
       if (!(first == 2 ? options.environment : options.grasp)) continue;
       best = search.run(first, angles, options);
-      if (!best->cell.plausible) return std::optional<std::size_t>(first);
+      if (!best->cell.plausible) {
+        out.note = std::string("no cell of the ") + (first == 2 ? "environment" : "grasp") +
+                   " tilt's grid gives a rigid model that fits (best: " + best->cell.failure + ")";
+        return out;
+      }
       angles = best->cell.angles;
     }
-    return std::optional<std::size_t>();
+    // The first pair's grid was scored with the other upright, so its cell
+    // can absorb part of the other's tilt (measured: the grasp 4.8 deg off
+    // and the environment right). Each pair's whole grid is searched again
+    // with the other held at its value (coordinate descent), until neither
+    // moves; a pair's new cell is taken only when it beats the best so far.
+    if (both) {
+      for (int round = 0; round < kMaxAlternations; ++round) {
+        const std::array<double, 4> before = angles;
+        for (const std::size_t first : {std::size_t{0}, std::size_t{2}}) {
+          std::array<double, 4> held = angles;
+          held[first] = held[first + 1] = 0.0;
+          std::optional<Scored> again = search.run(first, held, options);
+          if (!again->cell.plausible || !better(again->cell, best->cell)) continue;
+          best = std::move(again);
+          angles = best->cell.angles;
+        }
+        out.alternations = round + 1;
+        if (angles == before) break;
+      }
+    }
+    // The pivot in W: the best cell's point, seen untilted about `about`,
+    // turned back. Untilting about it instead puts the poses in the tilted
+    // environment's own axes, with the pivot where the refinement expects it.
+    Eigen::Vector3d pivot = about;
+    if (options.environment) {
+      const auto seen = pivot_of(best->outcome.estimate, refinement.tilt_pivot);
+      if (!seen) {
+        out.note = "the best cell's estimate has no value for the tilt pivot";
+        return out;
+      }
+      pivot = about + refinement::tilt_rotation(angles[2], angles[3]) * (*seen - about);
+    }
+    // The polish is run twice when the decoder has the lift-off: from a cell
+    // degrees off, a segmentation with it carries the misfits through its
+    // runs (both-tilt seed 124 of scripts/tilt_search_accuracy.py: no tilted
+    // refinement fits from its cell), one without ends a run at each (seed
+    // 119, with the changes where the likeliest sequence puts them: from a
+    // cell 4 deg off, only the segmentation with it led the refinement to
+    // the tilts). Each answer is segmented as configured and judged by the
+    // tilted refinement from there, which is what the refinement proper will
+    // run (a polish's own last refinement ran on its own segmentation, for
+    // the one without the lift-off not the one reported); the one from which
+    // it fits, with the smaller chi2/dof, is taken, the configured one on a
+    // tie. With both tilts it is judged either way: the other order may be
+    // needed (below).
+    out.polished = polish(setup, poses, refinement, options, angles, pivot);
+    if (has_lift_off(setup.network) || both) judge(setup, poses, refinement, options, out.polished);
+    if (has_lift_off(setup.network)) {
+      std::optional<Polished> other;
+      try {
+        other = polish(search.without_lift_off(), poses, refinement, options, angles, pivot);
+        other->outcome =
+            segment_and_estimate(setup, untilted_poses(poses, other->angles, other->pivot));
+        judge(setup, poses, refinement, options, *other);
+      } catch (const Error&) {
+        other.reset();  // only an alternative: the configured segmentation's polish stands
+      }
+      if (other && better(*other, out.polished)) {
+        out.polished = std::move(*other);
+        out.without_lift_off = true;
+      }
+    }
+    out.found = true;
+    return out;
   };
-  std::optional<std::size_t> failed = search_in_order({0, 2});
-  // A large hole tilt can leave no cell of the grasp's grid, the
-  // environment upright, that fits (both-tilt seed 122 of
-  // scripts/tilt_search_accuracy.py: a hole tilt of 2.85 deg; no plausible
-  // cell in 185), while the environment's grid with the grasp upright finds
-  // one: then that order.
-  if (failed == std::size_t{0} && options.environment) {
-    failed = search_in_order({2, 0});
-    result.environment_first = true;
+
+  Attempt chosen = attempt({0, 2});
+  // With both tilts, the environment's grid first when the grasp's first
+  // found nothing, or nothing from which the tilted refinement fits: a large
+  // hole tilt can leave no cell of the grasp's grid, the environment upright,
+  // that fits (both-tilt seed 122 of scripts/tilt_search_accuracy.py: a hole
+  // tilt of 2.85 deg, none of 185 cells plausible), while the environment's
+  // grid, the grasp upright, finds one. The one that fits, with the smaller
+  // chi2/dof, is taken; the grasp's first on a tie.
+  if (both && (!chosen.found || !chosen.polished.fits)) {
+    Attempt other = attempt({2, 0});
+    if (other.found && (!chosen.found || better(other.polished, chosen.polished))) {
+      chosen = std::move(other);
+      result.environment_first = true;
+    }
   }
-  if (failed) {
-    result.note = std::string("no cell of the ") + (*failed == 2 ? "environment" : "grasp") +
-                  " tilt's grid gives a rigid model that fits (best: " + best->cell.failure + ")";
+  if (!chosen.found) {
+    result.note = chosen.note;
     return result;
   }
-  // The grasp's grid was scored with the environment upright, so its cell can
-  // absorb part of the environment's tilt (measured: the grasp 4.8 deg off and
-  // the environment right). Each pair's whole grid is searched again with the
-  // other held at its value (coordinate descent), until neither moves; a
-  // pair's new cell is taken only when it beats the best so far.
-  if (options.environment && options.grasp) {
-    for (int round = 0; round < kMaxAlternations; ++round) {
-      const std::array<double, 4> before = angles;
-      for (const std::size_t first : {std::size_t{0}, std::size_t{2}}) {
-        std::array<double, 4> held = angles;
-        held[first] = held[first + 1] = 0.0;
-        std::optional<Scored> again = search.run(first, held, options);
-        if (!again->cell.plausible || !better(again->cell, best->cell)) continue;
-        best = std::move(again);
-        angles = best->cell.angles;
-      }
-      result.alternations = round + 1;
-      if (angles == before) break;
-    }
-  }
-
-  // The pivot in W: the best cell's point, seen untilted about `about`,
-  // turned back. Untilting about it instead puts the poses in the tilted
-  // environment's own axes, with the pivot where the refinement expects it.
-  result.pivot = about;
-  if (options.environment) {
-    const auto seen = pivot_of(best->outcome.estimate, refinement.tilt_pivot);
-    if (!seen) {
-      result.note = "the best cell's estimate has no value for the tilt pivot";
-      return result;
-    }
-    result.pivot = about + refinement::tilt_rotation(angles[2], angles[3]) * (*seen - about);
-  }
-  // The polish is run twice when the decoder has the lift-off: from a cell
-  // degrees off, a segmentation with it carries the misfits through its runs
-  // (both-tilt seed 124 of scripts/tilt_search_accuracy.py: no tilted
-  // refinement fits from its cell), one without ends a run at each (seed 119,
-  // with the changes where the likeliest sequence puts them: from a cell 4
-  // deg off, only the segmentation with it led the refinement to the tilts).
-  // Each answer is segmented as configured and judged by the tilted
-  // refinement from there, which is what the refinement proper will run (a
-  // polish's own last refinement ran on its own segmentation, for the one
-  // without the lift-off not the one reported); the one from which it fits,
-  // with the smaller chi2/dof, is taken, the configured one on a tie.
-  Polished polished = polish(setup, poses, refinement, options, angles, result.pivot);
-  if (has_lift_off(setup.network)) {
-    judge(setup, poses, refinement, options, polished);
-    std::optional<Polished> other;
-    try {
-      other = polish(search.without_lift_off(), poses, refinement, options, angles, result.pivot);
-      other->outcome =
-          segment_and_estimate(setup, untilted_poses(poses, other->angles, other->pivot));
-      judge(setup, poses, refinement, options, *other);
-    } catch (const Error&) {
-      other.reset();  // only an alternative: the configured segmentation's polish stands
-    }
-    if (other && better(*other, polished)) {
-      polished = std::move(*other);
-      result.polished_without_lift_off = true;
-    }
-  }
+  result.alternations = chosen.alternations;
+  result.polished_without_lift_off = chosen.without_lift_off;
+  Polished& polished = chosen.polished;
   result.angles = polished.angles;
   result.pivot = polished.pivot;
   result.outcome = std::move(polished.outcome);

@@ -209,20 +209,53 @@ TEST(TiltSearch, CellsAreSegmentedWithoutTheLiftOff) {
   EXPECT_TRUE(search.outcome.estimate.circle);
 }
 
-// Every angle within 0.25 deg after a both-tilt search, and every parameter
-// and angle refined from there within 3 std.
+// A log with both tilts and the example task with both refined, searched on
+// the +-3 deg, 1 deg grid.
+struct BothTiltCase {
+  BothTiltCase(double grasp_x_deg, double grasp_y_deg, double hole_x_deg, double hole_y_deg,
+               std::uint64_t seed)
+      : s(tilted(grasp_x_deg, grasp_y_deg, hole_x_deg, hole_y_deg, seed)),
+        poses{to_matrices(s.trajectory)},
+        task(tilt_task(true, true)),
+        setup(setup_for(task)),
+        options(refinement_options(task)) {}
+
+  TiltSearchResult search() const {
+    TiltSearchOptions g = grid(3.0, 1.0);
+    g.environment = g.grasp = true;
+    return search_tilt(setup, poses, options, g);
+  }
+
+  sim::SimResult s;
+  std::vector<std::vector<PoseMatrix>> poses;
+  TaskConfig task;
+  SegmentationSetup setup;
+  RefinementOptions options;
+};
+
+const char* const kTiltNames[] = {"grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x",
+                                  "environment_tilt_y"};
+
+// Every angle within 0.25 deg after a both-tilt search; the tilted
+// refinement from there.
+RefinementResult expect_tilts_found_and_refine(const TiltSearchResult& search,
+                                               const sim::SimResult& s,
+                                               const SegmentationSetup& setup,
+                                               const std::vector<std::vector<PoseMatrix>>& poses,
+                                               RefinementOptions options) {
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_LE(std::abs(search.angles[k] - truth(s, kTiltNames[k])), 0.25 * sim::kDeg)
+        << kTiltNames[k];
+  options.initial_tilt = search.angles;
+  return refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
+}
+
 void expect_both_tilts_recovered(const TiltSearchResult& search, const sim::SimResult& s,
                                  const SegmentationSetup& setup,
                                  const std::vector<std::vector<PoseMatrix>>& poses,
-                                 RefinementOptions options) {
-  const char* const names[] = {"grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x",
-                               "environment_tilt_y"};
-  for (std::size_t k = 0; k < 4; ++k)
-    EXPECT_LE(std::abs(search.angles[k] - truth(s, names[k])), 0.25 * sim::kDeg) << names[k];
-  options.initial_tilt = search.angles;
-  const RefinementResult r =
-      refine(setup.states, poses, search.outcome.estimate, search.outcome.noise, options);
-  expect_within_3_std(r, s, {names[0], names[1], names[2], names[3]});
+                                 const RefinementOptions& options) {
+  expect_within_3_std(expect_tilts_found_and_refine(search, s, setup, poses, options), s,
+                      {kTiltNames[0], kTiltNames[1], kTiltNames[2], kTiltNames[3]});
 }
 
 TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
@@ -234,16 +267,11 @@ TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
   // (kMaxAlternations = 0) the polished start stays 3.4 deg off in the grasp and the
   // refinement does not fit (tried).
   if (kSanitizedBuild) GTEST_SKIP() << "about 260 pipeline runs; the hole's search covers the code";
-  const sim::SimResult s = tilted(-1.12, 1.29, 2.13, 0.33, 118);
-  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
-  const TaskConfig task = tilt_task(true, true);
-  const SegmentationSetup setup = setup_for(task);
-  RefinementOptions options = refinement_options(task);
-  EXPECT_FALSE(rigid_pipeline_copes(setup, poses, options, s));
+  const BothTiltCase c(-1.12, 1.29, 2.13, 0.33, 118);
+  const sim::SimResult& s = c.s;
+  EXPECT_FALSE(rigid_pipeline_copes(c.setup, c.poses, c.options, s));
 
-  TiltSearchOptions g = grid(3.0, 1.0);
-  g.environment = g.grasp = true;
-  const TiltSearchResult search = search_tilt(setup, poses, options, g);
+  const TiltSearchResult search = c.search();
   ASSERT_TRUE(search.found) << search.note;
   EXPECT_GE(search.alternations, 1);
   // The rounds' grids overlap (the environment's grid holds the grasp's best
@@ -257,7 +285,7 @@ TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
     }
   EXPECT_GE(contact_agreement(search, s), 0.97);
   EXPECT_TRUE(search.outcome.estimate.circle);
-  expect_both_tilts_recovered(search, s, setup, poses, options);
+  expect_both_tilts_recovered(search, s, c.setup, c.poses, c.options);
 }
 
 TEST(TiltSearch, WhenNoCellOfTheGraspsGridFitsTheEnvironmentsIsSearchedFirst) {
@@ -267,18 +295,30 @@ TEST(TiltSearch, WhenNoCellOfTheGraspsGridFitsTheEnvironmentsIsSearchedFirst) {
   // environment's grid comes first, with the grasp upright, then the grasp's.
   // Without that order the search finds nothing (tried).
   if (kSanitizedBuild) GTEST_SKIP() << "about 300 pipeline runs; the hole's search covers the code";
-  const sim::SimResult s = tilted(1.4987, 0.241, -2.8281, 0.3719, 122);
-  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
-  const TaskConfig task = tilt_task(true, true);
-  const SegmentationSetup setup = setup_for(task);
-  RefinementOptions options = refinement_options(task);
-  TiltSearchOptions g = grid(3.0, 1.0);
-  g.environment = g.grasp = true;
-  const TiltSearchResult search = search_tilt(setup, poses, options, g);
+  const BothTiltCase c(1.4987, 0.241, -2.8281, 0.3719, 122);
+  const sim::SimResult& s = c.s;
+  const TiltSearchResult search = c.search();
   ASSERT_TRUE(search.found) << search.note;
   EXPECT_TRUE(search.environment_first);
   EXPECT_GE(contact_agreement(search, s), 0.97);
-  expect_both_tilts_recovered(search, s, setup, poses, options);
+  expect_both_tilts_recovered(search, s, c.setup, c.poses, c.options);
+}
+
+TEST(TiltSearch, WhenTheGraspsFirstEndsInAMisfitTheOtherOrderIsTaken) {
+  // Grasp (-0.29, -1.01) deg and hole (1.00, 1.05) deg (scripts/tilt_search_accuracy.py,
+  // both-tilt seed 123): the grasp's grid first finds plausible cells, but the
+  // polish from them ends in a tilted refinement that does not fit (chi2/dof
+  // 36.6, agreement 85%); the search in the other order leads to the tilts.
+  // Without it the angles stay degrees off (tried).
+  if (kSanitizedBuild) GTEST_SKIP() << "about 440 pipeline runs; the hole's search covers the code";
+  const BothTiltCase c(-0.2948, -1.0066, 0.9986, 1.0501, 123);
+  const sim::SimResult& s = c.s;
+  const TiltSearchResult search = c.search();
+  ASSERT_TRUE(search.found) << search.note;
+  EXPECT_TRUE(search.environment_first);
+  EXPECT_GE(contact_agreement(search, s), 0.97);
+  const RefinementResult r = expect_tilts_found_and_refine(search, s, c.setup, c.poses, c.options);
+  EXPECT_TRUE(r.fits) << r.chi2 / r.dof;
 }
 
 TEST(TiltSearch, AStartInTiltedAxesStaysThereWhenTheTiltIsDropped) {

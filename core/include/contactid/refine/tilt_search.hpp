@@ -34,7 +34,7 @@ struct TiltSearchOptions {
   /// c23 see the peg's axis relative to the hole's), not the other way
   /// round: measured, with both tilted, the environment's grid first fitted
   /// at no cell in 3 of 4 runs, the grasp's first fitted in 4 of 4; the
-  /// other order only when no cell of the grasp's grid fits
+  /// other order only when the grasp's first leads to nothing that fits
   /// (TiltSearchResult::environment_first). Then each pair's grid again with
   /// the other held (TiltSearchResult::alternations).
   bool environment = true;
@@ -68,8 +68,9 @@ struct TiltSearchResult {
   /// again with the other held at its value, until neither moved, at most
   /// 2; 0 with one tilt.
   int alternations = 0;
-  /// With both tilts searched: the grasp's grid, the environment upright, had
-  /// no cell that fits, so the environment's grid was searched first.
+  /// With both tilts searched: the grasp's grid first (the environment
+  /// upright) found no cell that fits, or none from which the tilted
+  /// refinement fits, and the environment's grid first did better.
   bool environment_first = false;
   /// After the grid: how many times the tilts were refined from the start
   /// and the poses segmented again at the refined angles (until the
