@@ -246,6 +246,7 @@ struct Polished {
   int rounds = 0;
   bool fits = false;
   double misfit = std::numeric_limits<double>::infinity();
+  double dof = 0.0;
 };
 
 // The grid's cell is only near the tilts, and with both tilts searched one
@@ -296,6 +297,7 @@ void judge(const SegmentationSetup& setup, const std::vector<std::vector<PoseMat
                                       tilted_options(refinement, options, p.angles));
     p.fits = r.identifiable && r.converged && r.fits;
     p.misfit = r.dof > 0 ? r.chi2 / r.dof : std::numeric_limits<double>::infinity();
+    p.dof = r.dof;
   } catch (const std::invalid_argument&) {
     p.fits = false;
   }
@@ -306,6 +308,14 @@ void judge(const SegmentationSetup& setup, const std::vector<std::vector<PoseMat
 bool better(const Polished& a, const Polished& b) {
   if (a.fits != b.fits) return a.fits;
   return a.misfit < b.misfit;
+}
+
+// A fit at the noise level: chi2 within five of its own std (sqrt(2 dof))
+// of the dof. The misfit limit is looser, for noise models that are only
+// roughly right; above this a search in the other order is worth its time.
+bool at_noise_level(const Polished& p) {
+  if (!std::isfinite(p.misfit) || p.dof <= 0) return false;
+  return p.misfit <= 1.0 + 5.0 * std::sqrt(2.0 / p.dof);
 }
 
 bool has_lift_off(const DecoderNetwork& network) {
@@ -449,13 +459,19 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
   // hole tilt can leave no cell of the grasp's grid, the environment upright,
   // that fits (both-tilt seed 122 of scripts/tilt_search_accuracy.py: a hole
   // tilt of 2.85 deg, none of 185 cells plausible), while the environment's
-  // grid, the grasp upright, finds one. The one that fits, with the smaller
-  // chi2/dof, is taken; the grasp's first on a tie.
-  if (both && (!chosen.found || !chosen.polished.fits)) {
+  // grid, the grasp upright, finds one. The same when the refinement fits
+  // but not at the noise level: the misfit limit lets through an answer
+  // degrees off in the hole tilt (seed 119: chi2/dof 2.58, a third of the
+  // samples segmented free). The one that fits, with the smaller chi2/dof,
+  // is taken; the grasp's first on a tie.
+  if (both && (!chosen.found || !chosen.polished.fits || !at_noise_level(chosen.polished))) {
     Attempt other = attempt({2, 0});
     if (other.found && (!chosen.found || better(other.polished, chosen.polished))) {
       chosen = std::move(other);
       result.environment_first = true;
+    } else if (!other.found && !chosen.found) {
+      chosen.note = "the grasp's grid first: " + chosen.note +
+                    "; the environment's grid first: " + other.note;
     }
   }
   if (!chosen.found) {

@@ -321,6 +321,23 @@ TEST(TiltSearch, WhenTheGraspsFirstEndsInAMisfitTheOtherOrderIsTaken) {
   EXPECT_TRUE(r.fits) << r.chi2 / r.dof;
 }
 
+TEST(TiltSearch, WhenTheGraspsFirstFitsOnlyAboveTheNoiseLevelTheOtherOrderIsTaken) {
+  // Grasp (-1.59, 0.02) deg and hole (-1.48, 1.10) deg (scripts/tilt_search_accuracy.py,
+  // both-tilt seed 119): the grasp's grid first ends at the hole tilt 2 deg off
+  // with a tilted refinement inside the misfit limit (chi2/dof 2.58 over 1542
+  // dof, a third of the samples segmented free), far above the noise level;
+  // the other order finds the tilts. Without that trigger the search keeps the
+  // first answer (tried).
+  if (kSanitizedBuild) GTEST_SKIP() << "about 400 pipeline runs; the hole's search covers the code";
+  const BothTiltCase c(-1.5856, 0.0154, -1.4838, 1.0956, 119);
+  const sim::SimResult& s = c.s;
+  const TiltSearchResult search = c.search();
+  ASSERT_TRUE(search.found) << search.note;
+  EXPECT_TRUE(search.environment_first);
+  EXPECT_GE(contact_agreement(search, s), 0.97);
+  expect_both_tilts_recovered(search, s, c.setup, c.poses, c.options);
+}
+
 TEST(TiltSearch, AStartInTiltedAxesStaysThereWhenTheTiltIsDropped) {
   // The start a search gives (two-pass in the tilted axes, initial_tilt at
   // the tilt), with a Cramér-Rao limit no run meets: the environment tilt is
@@ -374,6 +391,31 @@ TEST(TiltSearch, AGridThatMissesTheTiltSaysSo) {
     EXPECT_FALSE(c.plausible);
     EXPECT_FALSE(c.failure.empty());
   }
+}
+
+TEST(TiltSearch, ABothTiltGridThatMissesSaysWhyInEachOrder) {
+  // Both tilts on a grid of +-0.5 deg for 3 deg of hole tilt: the grasp's
+  // grid first (9 cells and 16 at half the step) and the environment's first
+  // (24 more, the upright cell run once) both find nothing, and the note
+  // names both.
+  if (kSanitizedBuild) GTEST_SKIP() << "49 pipeline runs; the hole's search covers the code";
+  const sim::SimResult s = tilted_hole(3.0, 0.0, 7);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const TaskConfig task = tilt_task(true, true);
+  TiltSearchOptions coarse = grid(0.5, 0.5);
+  coarse.halvings = 0;
+  coarse.environment = coarse.grasp = true;
+  const TiltSearchResult search =
+      search_tilt(setup_for(task), poses, refinement_options(task), coarse);
+  EXPECT_FALSE(search.found);
+  EXPECT_FALSE(search.environment_first);
+  EXPECT_EQ(search.cells.size(), 25u + 24u);
+  const std::size_t grasp_first = search.note.find("the grasp's grid first: no cell of the grasp");
+  const std::size_t environment_first =
+      search.note.find("the environment's grid first: no cell of the environment");
+  EXPECT_NE(grasp_first, std::string::npos) << search.note;
+  EXPECT_NE(environment_first, std::string::npos) << search.note;
+  EXPECT_LT(grasp_first, environment_first) << search.note;
 }
 
 TEST(TiltSearch, RefusesAGridWithoutExtentAndAMissingPivot) {
