@@ -328,7 +328,7 @@ TEST(TiltSearch, WhenTheGraspsFirstFitsOnlyAboveTheNoiseLevelTheOtherOrderIsTake
   // dof, a third of the samples segmented free), far above the noise level;
   // the other order finds the tilts. Without that trigger the search keeps the
   // first answer (tried).
-  if (kSanitizedBuild) GTEST_SKIP() << "about 400 pipeline runs; the hole's search covers the code";
+  if (kSanitizedBuild) GTEST_SKIP() << "about 510 pipeline runs; the hole's search covers the code";
   const BothTiltCase c(-1.5856, 0.0154, -1.4838, 1.0956, 119);
   const sim::SimResult& s = c.s;
   const TiltSearchResult search = c.search();
