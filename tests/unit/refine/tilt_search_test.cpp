@@ -258,6 +258,14 @@ void expect_both_tilts_recovered(const TiltSearchResult& search, const sim::SimR
                       {kTiltNames[0], kTiltNames[1], kTiltNames[2], kTiltNames[3]});
 }
 
+// The search's answer came from the environment's grid first, with the
+// contact states recovered.
+void expect_taken_from_the_environments_grid_first(const TiltSearchResult& search,
+                                                   const sim::SimResult& s) {
+  EXPECT_TRUE(search.environment_first);
+  EXPECT_GE(contact_agreement(search, s), 0.97);
+}
+
 TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
   // Grasp (-1.12, 1.29) deg and hole (2.13, 0.33) deg (scripts/tilt_search_accuracy.py,
   // seed 118): the grasp's grid, scored with the environment upright, takes a cell
@@ -285,7 +293,7 @@ TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
     }
   EXPECT_GE(contact_agreement(search, s), 0.97);
   EXPECT_TRUE(search.outcome.estimate.circle);
-  expect_both_tilts_recovered(search, s, c.setup, c.poses, c.options);
+  expect_both_tilts_recovered(search, c.s, c.setup, c.poses, c.options);
 }
 
 TEST(TiltSearch, WhenNoCellOfTheGraspsGridFitsTheEnvironmentsIsSearchedFirst) {
@@ -296,12 +304,10 @@ TEST(TiltSearch, WhenNoCellOfTheGraspsGridFitsTheEnvironmentsIsSearchedFirst) {
   // Without that order the search finds nothing (tried).
   if (kSanitizedBuild) GTEST_SKIP() << "about 300 pipeline runs; the hole's search covers the code";
   const BothTiltCase c(1.4987, 0.241, -2.8281, 0.3719, 122);
-  const sim::SimResult& s = c.s;
   const TiltSearchResult search = c.search();
   ASSERT_TRUE(search.found) << search.note;
-  EXPECT_TRUE(search.environment_first);
-  EXPECT_GE(contact_agreement(search, s), 0.97);
-  expect_both_tilts_recovered(search, s, c.setup, c.poses, c.options);
+  expect_taken_from_the_environments_grid_first(search, c.s);
+  expect_both_tilts_recovered(search, c.s, c.setup, c.poses, c.options);
 }
 
 TEST(TiltSearch, WhenTheGraspsFirstEndsInAMisfitTheOtherOrderIsTaken) {
@@ -312,12 +318,11 @@ TEST(TiltSearch, WhenTheGraspsFirstEndsInAMisfitTheOtherOrderIsTaken) {
   // Without it the angles stay degrees off (tried).
   if (kSanitizedBuild) GTEST_SKIP() << "about 440 pipeline runs; the hole's search covers the code";
   const BothTiltCase c(-0.2948, -1.0066, 0.9986, 1.0501, 123);
-  const sim::SimResult& s = c.s;
   const TiltSearchResult search = c.search();
   ASSERT_TRUE(search.found) << search.note;
-  EXPECT_TRUE(search.environment_first);
-  EXPECT_GE(contact_agreement(search, s), 0.97);
-  const RefinementResult r = expect_tilts_found_and_refine(search, s, c.setup, c.poses, c.options);
+  expect_taken_from_the_environments_grid_first(search, c.s);
+  const RefinementResult r =
+      expect_tilts_found_and_refine(search, c.s, c.setup, c.poses, c.options);
   EXPECT_TRUE(r.fits) << r.chi2 / r.dof;
 }
 
@@ -330,12 +335,10 @@ TEST(TiltSearch, WhenTheGraspsFirstFitsOnlyAboveTheNoiseLevelTheOtherOrderIsTake
   // first answer (tried).
   if (kSanitizedBuild) GTEST_SKIP() << "about 510 pipeline runs; the hole's search covers the code";
   const BothTiltCase c(-1.5856, 0.0154, -1.4838, 1.0956, 119);
-  const sim::SimResult& s = c.s;
   const TiltSearchResult search = c.search();
   ASSERT_TRUE(search.found) << search.note;
-  EXPECT_TRUE(search.environment_first);
-  EXPECT_GE(contact_agreement(search, s), 0.97);
-  expect_both_tilts_recovered(search, s, c.setup, c.poses, c.options);
+  expect_taken_from_the_environments_grid_first(search, c.s);
+  expect_both_tilts_recovered(search, c.s, c.setup, c.poses, c.options);
 }
 
 TEST(TiltSearch, AStartInTiltedAxesStaysThereWhenTheTiltIsDropped) {
