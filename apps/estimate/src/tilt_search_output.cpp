@@ -32,10 +32,14 @@ nlohmann::json tilt_search_json(const TiltSearchResult& search) {
                       {"environment_first", search.environment_first},
                       {"polish_rounds", search.polish_rounds},
                       {"polished_without_lift_off", search.polished_without_lift_off},
+                      {"other_cells_polished", search.other_cells_polished},
+                      {"from_other_cell", search.from_other_cell},
                       {"cells", cells}};
   if (search.found) {
     for (std::size_t k = 0; k < search.angles.size(); ++k) j[kAngleNames[k]] = search.angles[k];
     j["pivot"] = {search.pivot.x(), search.pivot.y(), search.pivot.z()};
+    j["start_cell"] = search.start_cell;
+    j["refinement_fits"] = search.refinement_fits;
   }
   return j;
 }
@@ -55,6 +59,8 @@ void print_tilt_search(std::ostream& out, const TiltSearchResult& search) {
                 : std::string())
         << search.polish_rounds << " round(s) of refining and segmenting again"
         << (search.polished_without_lift_off ? " (segmented without the lift-off)" : "")
+        << (search.from_other_cell ? ", from a plausible cell other than the grids' best" : "")
+        << (search.refinement_fits ? "" : "; " + search.note)
         << "; the two-pass estimates and rim points below are in the tilted axes\n";
   else
     out << "nothing found (" << search.note << "); the rigid pipeline's start is used\n";

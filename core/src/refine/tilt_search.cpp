@@ -1,5 +1,6 @@
 #include "contactid/refine/tilt_search.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -93,6 +94,14 @@ Scored score_cell(const SegmentationSetup& setup, const std::vector<std::vector<
   return s;
 }
 
+// The same cell: angles equal to a micro-radian (a grid's sums of steps
+// differ in the last bits).
+bool same_angles(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  for (std::size_t k = 0; k < 4; ++k)
+    if (std::abs(a[k] - b[k]) >= 1e-6) return false;
+  return true;
+}
+
 // Plausible beats implausible, then the likelier segmentation; ties keep
 // the earlier cell, so the order of the grid decides and not the threads.
 bool better(const TiltCell& a, const TiltCell& b) {
@@ -164,16 +173,16 @@ class PairSearch {
     return best;
   }
 
+  /// A cell scored again, for its segmentation (cells_ keeps only the score).
+  Scored rescore(const std::array<double, 4>& angles) const {
+    return score_cell(one_thread_, poses_, rigid_, angles, about_);
+  }
+
  private:
-  // The cell of cells_ with these angles (to a micro-radian: a grid's sums
-  // of steps differ in the last bits), if any.
+  // The cell of cells_ with these angles, if any.
   std::optional<std::size_t> scored_before(const std::array<double, 4>& a) const {
-    for (std::size_t i = 0; i < cells_.size(); ++i) {
-      bool same = true;
-      for (std::size_t k = 0; k < 4; ++k)
-        same = same && std::abs(cells_[i].angles[k] - a[k]) < 1e-6;
-      if (same) return i;
-    }
+    for (std::size_t i = 0; i < cells_.size(); ++i)
+      if (same_angles(cells_[i].angles, a)) return i;
     return std::nullopt;
   }
 
@@ -206,8 +215,7 @@ class PairSearch {
         best_is_old = false;
       }
     }
-    if (best_is_old && best->cell.plausible)
-      best = score_cell(one_thread_, poses_, rigid_, best->cell.angles, about_);
+    if (best_is_old && best->cell.plausible) best = rescore(best->cell.angles);
   }
 
   const SegmentationSetup& setup_;
@@ -247,6 +255,7 @@ struct Polished {
   bool fits = false;
   double misfit = std::numeric_limits<double>::infinity();
   double dof = 0.0;
+  std::string why_not;  ///< when the judged refinement does not fit: why
 };
 
 // The grid's cell is only near the tilts, and with both tilts searched one
@@ -298,8 +307,13 @@ void judge(const SegmentationSetup& setup, const std::vector<std::vector<PoseMat
     p.fits = r.identifiable && r.converged && r.fits;
     p.misfit = r.dof > 0 ? r.chi2 / r.dof : std::numeric_limits<double>::infinity();
     p.dof = r.dof;
-  } catch (const std::invalid_argument&) {
+    if (!r.identifiable || !r.converged)
+      p.why_not = r.reason;
+    else if (!r.fits)
+      p.why_not = "chi2/dof " + std::to_string(p.misfit) + " above the misfit limit";
+  } catch (const std::invalid_argument& e) {
     p.fits = false;
+    p.why_not = e.what();
   }
 }
 
@@ -322,6 +336,163 @@ bool has_lift_off(const DecoderNetwork& network) {
   for (const bool may : network.may_lift_off)
     if (may) return true;
   return false;
+}
+
+// Where the pairs' grids, searched in one order, lead, and the polish from
+// there. Without `found`, `note` says why.
+struct Attempt {
+  bool found = false;
+  std::string note;
+  int alternations = 0;
+  bool without_lift_off = false;
+  std::array<double, 4> start{};  ///< the cell the polish started from
+  Polished polished;
+};
+
+// From the grids to a start: one order of the pairs' grids (0: grasp, 2:
+// environment), the alternations, the pivot, the polish and its judgement.
+class StartSearch {
+ public:
+  StartSearch(const SegmentationSetup& setup, const std::vector<std::vector<PoseMatrix>>& poses,
+              const RefinementOptions& refinement, const TiltSearchOptions& options,
+              const Eigen::Vector3d& about, PairSearch& search)
+      : setup_(setup),
+        poses_(poses),
+        refinement_(refinement),
+        options_(options),
+        about_(about),
+        search_(search),
+        both_(options.environment && options.grasp) {}
+
+  // Each pair's grid with the ones before it held at what they found.
+  Attempt in_order(std::initializer_list<std::size_t> order) const {
+    std::optional<Scored> best;
+    std::array<double, 4> angles{};
+    for (const std::size_t first : order) {
+      if (!(first == 2 ? options_.environment : options_.grasp)) continue;
+      best = search_.run(first, angles, options_);
+      if (!best->cell.plausible) {
+        Attempt out;
+        out.note = std::string("no cell of the ") + (first == 2 ? "environment" : "grasp") +
+                   " tilt's grid gives a rigid model that fits (best: " + best->cell.failure + ")";
+        return out;
+      }
+      angles = best->cell.angles;
+    }
+    // The first pair's grid was scored with the other upright, so its cell
+    // can absorb part of the other's tilt (measured: the grasp 4.8 deg off
+    // and the environment right). Each pair's whole grid is searched again
+    // with the other held at its value (coordinate descent), until neither
+    // moves; a pair's new cell is taken only when it beats the best so far.
+    int alternations = 0;
+    if (both_) {
+      for (int round = 0; round < kMaxAlternations; ++round) {
+        const std::array<double, 4> before = best->cell.angles;
+        for (const std::size_t first : {std::size_t{0}, std::size_t{2}}) {
+          std::array<double, 4> held = best->cell.angles;
+          held[first] = held[first + 1] = 0.0;
+          std::optional<Scored> again = search_.run(first, held, options_);
+          if (!again->cell.plausible || !better(again->cell, best->cell)) continue;
+          best = std::move(again);
+        }
+        alternations = round + 1;
+        if (best->cell.angles == before) break;
+      }
+    }
+    Attempt out = from_cell(*best);
+    out.alternations = alternations;
+    return out;
+  }
+
+  // The polish from a plausible cell, judged.
+  Attempt from_cell(const Scored& cell) const {
+    Attempt out;
+    out.start = cell.cell.angles;
+    const std::array<double, 4>& angles = cell.cell.angles;
+    // The pivot in W: the cell's point, seen untilted about `about`, turned
+    // back. Untilting about it instead puts the poses in the tilted
+    // environment's own axes, with the pivot where the refinement expects it.
+    Eigen::Vector3d pivot = about_;
+    if (options_.environment) {
+      const auto seen = pivot_of(cell.outcome.estimate, refinement_.tilt_pivot);
+      if (!seen) {
+        out.note = "the best cell's estimate has no value for the tilt pivot";
+        return out;
+      }
+      pivot = about_ + refinement::tilt_rotation(angles[2], angles[3]) * (*seen - about_);
+    }
+    // The polish is run twice when the decoder has the lift-off: from a cell
+    // degrees off, a segmentation with it carries the misfits through its
+    // runs (both-tilt seed 124 of scripts/tilt_search_accuracy.py: no tilted
+    // refinement fits from its cell), one without ends a run at each (seed
+    // 119, with the changes where the likeliest sequence puts them: from a
+    // cell 4 deg off, only the segmentation with it led the refinement to
+    // the tilts). Each answer is segmented as configured and judged by the
+    // tilted refinement from there, which is what the refinement proper will
+    // run (a polish's own last refinement ran on its own segmentation, for
+    // the one without the lift-off not the one reported); the one from which
+    // it fits, with the smaller chi2/dof, is taken, the configured one on a
+    // tie. Judged in any case: whether it fits decides whether more is tried
+    // (below), and the note says so when it does not.
+    out.polished = polish(setup_, poses_, refinement_, options_, angles, pivot);
+    judge(setup_, poses_, refinement_, options_, out.polished);
+    if (has_lift_off(setup_.network)) {
+      std::optional<Polished> other;
+      try {
+        other = polish(search_.without_lift_off(), poses_, refinement_, options_, angles, pivot);
+        other->outcome =
+            segment_and_estimate(setup_, untilted_poses(poses_, other->angles, other->pivot));
+        judge(setup_, poses_, refinement_, options_, *other);
+      } catch (const Error&) {
+        other.reset();  // only an alternative: the configured segmentation's polish stands
+      }
+      if (other && better(*other, out.polished)) {
+        out.polished = std::move(*other);
+        out.without_lift_off = true;
+      }
+    }
+    out.found = true;
+    return out;
+  }
+
+ private:
+  const SegmentationSetup& setup_;
+  const std::vector<std::vector<PoseMatrix>>& poses_;
+  const RefinementOptions& refinement_;
+  const TiltSearchOptions& options_;
+  const Eigen::Vector3d about_;
+  PairSearch& search_;
+  const bool both_;
+};
+
+// A start good enough to stop at: the tilted refinement from it fits, at the
+// noise level.
+bool settled(const Attempt& a) { return a.found && a.polished.fits && at_noise_level(a.polished); }
+
+// How many more plausible cells are polished when neither order's answer
+// settles: each costs a polish (up to 4 segmentations and refinements, twice
+// with the lift-off), about a tenth of a both-tilt search.
+constexpr std::size_t kMaxOtherCells = 3;
+
+// The plausible cells no polish started from, the smallest rigid misfit first
+// (the grid's best is the likeliest segmentation, which a cell degrees off
+// can give: both-tilt seed 127 of scripts/tilt_search_accuracy.py).
+std::vector<std::array<double, 4>> other_cells(const std::vector<TiltCell>& cells,
+                                               const std::vector<std::array<double, 4>>& polished,
+                                               std::size_t count) {
+  std::vector<const TiltCell*> candidates;
+  for (const TiltCell& c : cells) {
+    if (!c.plausible || !std::isfinite(c.misfit)) continue;
+    bool before = false;
+    for (const auto& a : polished) before = before || same_angles(a, c.angles);
+    if (!before) candidates.push_back(&c);
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const TiltCell* a, const TiltCell* b) { return a->misfit < b->misfit; });
+  std::vector<std::array<double, 4>> out;
+  for (std::size_t i = 0; i < candidates.size() && i < count; ++i)
+    out.push_back(candidates[i]->angles);
+  return out;
 }
 
 }  // namespace
@@ -361,99 +532,12 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
 
   TiltSearchResult result;
   PairSearch search(setup, poses, rigid, about, result.cells);
+  const StartSearch starts(setup, poses, refinement, options, about, search);
   const bool both = options.environment && options.grasp;
 
-  // One order of the pairs (0: grasp, 2: environment): each pair's grid with
-  // the ones before it held at what they found, the alternations, the pivot
-  // and the polish. Without `found`, `note` says why.
-  struct Attempt {
-    bool found = false;
-    std::string note;
-    int alternations = 0;
-    bool without_lift_off = false;
-    Polished polished;
-  };
-  const auto attempt = [&](std::initializer_list<std::size_t> order) {
-    Attempt out;
-    std::optional<Scored> best;
-    std::array<double, 4> angles{};
-    for (const std::size_t first : order) {
-      if (!(first == 2 ? options.environment : options.grasp)) continue;
-      best = search.run(first, angles, options);
-      if (!best->cell.plausible) {
-        out.note = std::string("no cell of the ") + (first == 2 ? "environment" : "grasp") +
-                   " tilt's grid gives a rigid model that fits (best: " + best->cell.failure + ")";
-        return out;
-      }
-      angles = best->cell.angles;
-    }
-    // The first pair's grid was scored with the other upright, so its cell
-    // can absorb part of the other's tilt (measured: the grasp 4.8 deg off
-    // and the environment right). Each pair's whole grid is searched again
-    // with the other held at its value (coordinate descent), until neither
-    // moves; a pair's new cell is taken only when it beats the best so far.
-    if (both) {
-      for (int round = 0; round < kMaxAlternations; ++round) {
-        const std::array<double, 4> before = angles;
-        for (const std::size_t first : {std::size_t{0}, std::size_t{2}}) {
-          std::array<double, 4> held = angles;
-          held[first] = held[first + 1] = 0.0;
-          std::optional<Scored> again = search.run(first, held, options);
-          if (!again->cell.plausible || !better(again->cell, best->cell)) continue;
-          best = std::move(again);
-          angles = best->cell.angles;
-        }
-        out.alternations = round + 1;
-        if (angles == before) break;
-      }
-    }
-    // The pivot in W: the best cell's point, seen untilted about `about`,
-    // turned back. Untilting about it instead puts the poses in the tilted
-    // environment's own axes, with the pivot where the refinement expects it.
-    Eigen::Vector3d pivot = about;
-    if (options.environment) {
-      const auto seen = pivot_of(best->outcome.estimate, refinement.tilt_pivot);
-      if (!seen) {
-        out.note = "the best cell's estimate has no value for the tilt pivot";
-        return out;
-      }
-      pivot = about + refinement::tilt_rotation(angles[2], angles[3]) * (*seen - about);
-    }
-    // The polish is run twice when the decoder has the lift-off: from a cell
-    // degrees off, a segmentation with it carries the misfits through its
-    // runs (both-tilt seed 124 of scripts/tilt_search_accuracy.py: no tilted
-    // refinement fits from its cell), one without ends a run at each (seed
-    // 119, with the changes where the likeliest sequence puts them: from a
-    // cell 4 deg off, only the segmentation with it led the refinement to
-    // the tilts). Each answer is segmented as configured and judged by the
-    // tilted refinement from there, which is what the refinement proper will
-    // run (a polish's own last refinement ran on its own segmentation, for
-    // the one without the lift-off not the one reported); the one from which
-    // it fits, with the smaller chi2/dof, is taken, the configured one on a
-    // tie. With both tilts it is judged either way: the other order may be
-    // needed (below).
-    out.polished = polish(setup, poses, refinement, options, angles, pivot);
-    if (has_lift_off(setup.network) || both) judge(setup, poses, refinement, options, out.polished);
-    if (has_lift_off(setup.network)) {
-      std::optional<Polished> other;
-      try {
-        other = polish(search.without_lift_off(), poses, refinement, options, angles, pivot);
-        other->outcome =
-            segment_and_estimate(setup, untilted_poses(poses, other->angles, other->pivot));
-        judge(setup, poses, refinement, options, *other);
-      } catch (const Error&) {
-        other.reset();  // only an alternative: the configured segmentation's polish stands
-      }
-      if (other && better(*other, out.polished)) {
-        out.polished = std::move(*other);
-        out.without_lift_off = true;
-      }
-    }
-    out.found = true;
-    return out;
-  };
-
-  Attempt chosen = attempt({0, 2});
+  Attempt chosen = starts.in_order({0, 2});
+  std::vector<std::array<double, 4>> polished_from;
+  if (chosen.found) polished_from.push_back(chosen.start);
   // With both tilts, the environment's grid first when the grasp's first
   // found nothing, or nothing from which the tilted refinement fits: a large
   // hole tilt can leave no cell of the grasp's grid, the environment upright,
@@ -464,8 +548,9 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
   // degrees off in the hole tilt (seed 119: chi2/dof 2.58, a third of the
   // samples segmented free). The one that fits, with the smaller chi2/dof,
   // is taken; the grasp's first on a tie.
-  if (both && (!chosen.found || !chosen.polished.fits || !at_noise_level(chosen.polished))) {
-    Attempt other = attempt({2, 0});
+  if (both && !settled(chosen)) {
+    Attempt other = starts.in_order({2, 0});
+    if (other.found) polished_from.push_back(other.start);
     if (other.found && (!chosen.found || better(other.polished, chosen.polished))) {
       chosen = std::move(other);
       result.environment_first = true;
@@ -474,13 +559,37 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
                     "; the environment's grid first: " + other.note;
     }
   }
+  // Neither order's best cell led to a start that settles: the grids' best
+  // is the likeliest segmentation among the plausible cells, and a cell
+  // degrees off can be likelier than one near the tilts (seed 127: the best
+  // cell's polish ended where no state's two-pass estimate is plausible, the
+  // cell of the smallest rigid misfit, the grasp a degree off, led to the
+  // tilts). So the plausible cells of the smallest misfit are polished too.
+  if (both && chosen.found && !settled(chosen)) {
+    for (const auto& angles : other_cells(result.cells, polished_from, kMaxOtherCells)) {
+      const Scored cell = search.rescore(angles);
+      if (!cell.cell.plausible) continue;
+      Attempt other = starts.from_cell(cell);
+      ++result.other_cells_polished;
+      if (!other.found || !better(other.polished, chosen.polished)) continue;
+      other.alternations = chosen.alternations;
+      chosen = std::move(other);
+      result.from_other_cell = true;
+      if (settled(chosen)) break;
+    }
+  }
   if (!chosen.found) {
     result.note = chosen.note;
     return result;
   }
   result.alternations = chosen.alternations;
   result.polished_without_lift_off = chosen.without_lift_off;
+  result.start_cell = chosen.start;
   Polished& polished = chosen.polished;
+  result.refinement_fits = polished.fits;
+  if (!polished.fits)
+    result.note =
+        "the tilted refinement does not fit from the start found (" + polished.why_not + ")";
   result.angles = polished.angles;
   result.pivot = polished.pivot;
   result.outcome = std::move(polished.outcome);

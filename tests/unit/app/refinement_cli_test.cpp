@@ -342,6 +342,16 @@ TEST(RefinementCli, TheTiltSearchIsInResultJsonAndTheSummary) {
   EXPECT_GE(search["polish_rounds"].get<int>(), 1);
   EXPECT_TRUE(search["polished_without_lift_off"].is_boolean()) << search.dump();
   EXPECT_EQ(search["environment_first"], false) << search.dump();
+  // One tilt: no other cells are polished; the start is a cell of the grid.
+  EXPECT_EQ(search["other_cells_polished"], 0) << search.dump();
+  EXPECT_EQ(search["from_other_cell"], false) << search.dump();
+  EXPECT_EQ(search["refinement_fits"], true) << search.dump();
+  EXPECT_EQ(search["note"], "") << search.dump();
+  ASSERT_EQ(search["start_cell"].size(), 4u);
+  bool start_is_a_cell = false;
+  for (const json& cell : search["cells"])
+    start_is_a_cell = start_is_a_cell || cell["angles"] == search["start_cell"];
+  EXPECT_TRUE(start_is_a_cell) << search["start_cell"];
   EXPECT_EQ(search["pivot"].size(), 3u);
   EXPECT_EQ(search["grasp_tilt_x"].get<double>(), 0.0);
   const json truth = read_json(truth_file)["parameters"];

@@ -293,7 +293,7 @@ TEST(TiltSearch, BothTiltsTogetherAreFoundBySearchingEachPairAgain) {
     }
   EXPECT_GE(contact_agreement(search, s), 0.97);
   EXPECT_TRUE(search.outcome.estimate.circle);
-  expect_both_tilts_recovered(search, c.s, c.setup, c.poses, c.options);
+  expect_both_tilts_recovered(search, s, c.setup, c.poses, c.options);
 }
 
 TEST(TiltSearch, WhenNoCellOfTheGraspsGridFitsTheEnvironmentsIsSearchedFirst) {
@@ -338,6 +338,29 @@ TEST(TiltSearch, WhenTheGraspsFirstFitsOnlyAboveTheNoiseLevelTheOtherOrderIsTake
   const TiltSearchResult search = c.search();
   ASSERT_TRUE(search.found) << search.note;
   expect_taken_from_the_environments_grid_first(search, c.s);
+  expect_both_tilts_recovered(search, c.s, c.setup, c.poses, c.options);
+}
+
+TEST(TiltSearch, WhenNeitherOrdersBestCellLeadsToAFitOtherPlausibleCellsArePolished) {
+  // Grasp (-0.59, 1.56) deg and hole (-1.95, -0.77) deg (scripts/tilt_search_accuracy.py,
+  // both-tilt seed 127): the grasp's grid first ends at its likeliest
+  // plausible cell, grasp (-0.5, -3.5) deg, whose polish ends where every
+  // state's two-pass estimate has a negative peg radius (nothing to refine);
+  // the environment's grid first finds no plausible cell. The plausible cell
+  // of the smallest rigid misfit, grasp (0, 1) deg, leads to the tilts.
+  // Without it, on the script's log, the search's start had no values (RESULT.json).
+  if (kSanitizedBuild) GTEST_SKIP() << "about 440 pipeline runs; the hole's search covers the code";
+  const BothTiltCase c(-0.591465, 1.561489, -1.945394, -0.767354, 127);
+  const TiltSearchResult search = c.search();
+  ASSERT_TRUE(search.found) << search.note;
+  EXPECT_TRUE(search.from_other_cell);
+  EXPECT_GE(search.other_cells_polished, 1);
+  EXPECT_TRUE(search.refinement_fits) << search.note;
+  EXPECT_TRUE(search.note.empty()) << search.note;
+  bool a_plausible_cell = false;
+  for (const TiltCell& cell : search.cells)
+    a_plausible_cell = a_plausible_cell || (cell.plausible && cell.angles == search.start_cell);
+  EXPECT_TRUE(a_plausible_cell);
   expect_both_tilts_recovered(search, c.s, c.setup, c.poses, c.options);
 }
 

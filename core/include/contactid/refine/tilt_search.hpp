@@ -52,8 +52,10 @@ struct TiltCell {
 };
 
 struct TiltSearchResult {
-  bool found = false;              ///< every search asked for found a plausible cell
-  std::string note;                ///< without `found`: why not
+  bool found = false;  ///< every search asked for found a plausible cell
+  /// Without `found`: why not. With it, when the tilted refinement does not
+  /// fit from the start found (`refinement_fits` false): why not.
+  std::string note;
   std::array<double, 4> angles{};  ///< the start: grasp x, y, environment x, y
   /// The environment tilt's pivot (the refinement's tilt_pivot point) in W.
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
@@ -83,6 +85,18 @@ struct TiltSearchResult {
   /// is taken. True when that is the one without. `outcome` is segmented as
   /// configured either way.
   bool polished_without_lift_off = false;
+  /// With `found`: whether the tilted refinement, run from the start as the
+  /// refinement proper will run it, fits (identifiable, converged, within
+  /// the misfit limit).
+  bool refinement_fits = false;
+  /// The cell the polish taken started from.
+  std::array<double, 4> start_cell{};
+  /// With both tilts searched, when neither order's best cell led to a start
+  /// from which the tilted refinement fits at the noise level: how many other
+  /// plausible cells were polished (the smallest rigid misfit first, at most
+  /// 3), and whether the start is one of theirs.
+  int other_cells_polished = 0;
+  bool from_other_cell = false;
 };
 
 /// The poses the rigid contact models see with the tilts undone:

@@ -9,10 +9,11 @@
 
 namespace contactid::app {
 
-/// {"found", "note", "alternations", "polish_rounds", "polished_without_lift_off", and with "found"
-/// "grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x", "environment_tilt_y" (rad) and "pivot" [x,
-/// y, z]; "cells": [{"angles" (those four), "log_likelihood", "misfit", "plausible", "failure"}]};
-/// null for a number a failed cell has not.
+/// {"found", "note", "alternations", "environment_first", "polish_rounds",
+/// "polished_without_lift_off", "other_cells_polished", "from_other_cell", and with "found"
+/// "grasp_tilt_x", "grasp_tilt_y", "environment_tilt_x", "environment_tilt_y" (rad), "pivot" [x,
+/// y, z], "start_cell" (the four angles) and "refinement_fits"; "cells": [{"angles" (those four),
+/// "log_likelihood", "misfit", "plausible", "failure"}]}; null for a number a failed cell has not.
 nlohmann::json tilt_search_json(const TiltSearchResult& search);
 
 /// One line: the start found (degrees) and the cells tried, or why none.
