@@ -1,8 +1,11 @@
 include(GoogleTest)
 
-# contactid_test(NAME <name> SOURCES <src>... [LIBRARIES <lib>...])
+# contactid_test(NAME <name> SOURCES <src>... [LIBRARIES <lib>...] [TIMEOUT <seconds>])
+# TIMEOUT: each test's own limit, above scripts/test's default of 600 s, for
+# suites whose longest tests run whole searches (on a loaded machine they
+# have taken 544 s of those 600).
 function(contactid_test)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${ARG_NAME} PRIVATE
@@ -16,7 +19,11 @@ function(contactid_test)
     add_dependencies(${ARG_NAME} ${plugin_targets})
   endif()
   target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60)
+  if(ARG_TIMEOUT)
+    gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  else()
+    gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # Each folder under tests/unit is one module's suite with its own CMakeLists.

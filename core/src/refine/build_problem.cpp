@@ -92,24 +92,38 @@ class Builder {
 // ~eps |b| / h (1e-10 of the derivative), truncation ~h^2.
 constexpr double kTiltStep = 1e-6;
 
-// The rows' derivatives by each free tilt angle at the sample's measured
-// pose turned by the tilt; false where a perturbed pose changes the number of
+// The rows' derivatives by a tilt angle at `pose` turned by the tilt, by
+// central differences; false where a perturbed pose changes the number of
 // rows (the model is undefined nearby).
-bool add_tilt_columns(const StateModel& state, const PoseMatrix& pose, const TiltModel& tilt,
+bool tilt_derivative(const StateModel& state, const PoseMatrix& pose, const TiltModel& tilt,
+                     std::size_t k, Eigen::Index rows, Eigen::MatrixXd& dA, Eigen::VectorXd& db) {
+  auto plus = tilt.angles, minus = tilt.angles;
+  plus[k] += kTiltStep;
+  minus[k] -= kTiltStep;
+  const PoseMatrix at_plus = tilted_pose(pose, plus, tilt.pivot);
+  const PoseMatrix at_minus = tilted_pose(pose, minus, tilt.pivot);
+  const StateRows up = state_rows(state, std::span<const PoseMatrix>(&at_plus, 1));
+  const StateRows down = state_rows(state, std::span<const PoseMatrix>(&at_minus, 1));
+  if (up.A.rows() != rows || down.A.rows() != rows) return false;
+  dA = (up.A - down.A) / (2.0 * kTiltStep);
+  db = (up.b - down.b) / (2.0 * kTiltStep);
+  return true;
+}
+
+// Each free tilt angle's column: the rows' derivatives at the sample's
+// measured pose and, for the instruments, at the neighbours' pose (both as
+// measured, untilted); false where either is undefined nearby.
+bool add_tilt_columns(const StateModel& state, const PoseMatrix& pose,
+                      const PoseMatrix& neighbours_pose, const TiltModel& tilt,
                       const std::array<std::size_t, kTiltAngles>& blocks, Eigen::Index rows,
                       SampleRows& sample) {
   for (std::size_t k = 0; k < kTiltAngles; ++k) {
     if (!tilt.free[k]) continue;
-    auto plus = tilt.angles, minus = tilt.angles;
-    plus[k] += kTiltStep;
-    minus[k] -= kTiltStep;
-    const PoseMatrix at_plus = tilted_pose(pose, plus, tilt.pivot);
-    const PoseMatrix at_minus = tilted_pose(pose, minus, tilt.pivot);
-    const StateRows up = state_rows(state, std::span<const PoseMatrix>(&at_plus, 1));
-    const StateRows down = state_rows(state, std::span<const PoseMatrix>(&at_minus, 1));
-    if (up.A.rows() != rows || down.A.rows() != rows) return false;
-    sample.tilts.push_back({blocks[k], tilt.angles[k], (up.A - down.A) / (2.0 * kTiltStep),
-                            (up.b - down.b) / (2.0 * kTiltStep)});
+    TiltColumn c{blocks[k], tilt.angles[k], {}, {}, {}, {}};
+    if (!tilt_derivative(state, pose, tilt, k, rows, c.dA, c.db) ||
+        !tilt_derivative(state, neighbours_pose, tilt, k, rows, c.dA_instrument, c.db_instrument))
+      return false;
+    sample.tilts.push_back(std::move(c));
   }
   return true;
 }
@@ -341,8 +355,8 @@ Problem build_problem(const std::vector<StateModel>& states,
         const PoseMatrix pose = tilted_pose(input[i], tilt.angles, tilt.pivot);
         PoseSensitiveRows rows = pose_sensitive_rows(state, pose);
         if (!rows.valid) continue;
-        const PoseMatrix weight_pose =
-            tilted_pose(neighbour_pose(input, i), tilt.angles, tilt.pivot);
+        const PoseMatrix neighbours = neighbour_pose(input, i);
+        const PoseMatrix weight_pose = tilted_pose(neighbours, tilt.angles, tilt.pivot);
         PoseSensitiveRows at_weight_pose = pose_sensitive_rows(state, weight_pose);
         const Eigen::Matrix<double, 6, 6> factor =
             covariance_factor(tilted_covariance(noise(seg.input, i), tilt.angles), seg.input, i);
@@ -356,8 +370,8 @@ Problem build_problem(const std::vector<StateModel>& states,
               " rows per sample; at most " + std::to_string(refinement::kMaxSampleRows) +
               " are supported");
         SampleRows sample;
-        if (tilt.any_free() &&
-            !add_tilt_columns(state, input[i], tilt, tilt_block, rows.rows.rows(), sample))
+        if (tilt.any_free() && !add_tilt_columns(state, input[i], neighbours, tilt, tilt_block,
+                                                 rows.rows.rows(), sample))
           continue;
         sample.A = rows.rows.A - shift.A;
         sample.b = rows.rows.b - shift.b;

@@ -54,7 +54,17 @@ Sums accumulate(const Problem& problem, const std::vector<double>& values, doubl
   for (const SampleRows& s : problem.samples) {
     const Eigen::VectorXd y = assemble_y(s.y, values);
     const BlockMap map = block_map(s, values);
-    const Eigen::VectorXd e = s.b - s.A * y;
+    // The rows at the tilt angles' values, as whitened_residual.hpp has
+    // them: A + sum_k (g_k - at_k) dA_k, and so b and the instruments' Z.
+    Eigen::MatrixXd A = s.A, Z = s.Z;
+    Eigen::VectorXd b = s.b;
+    for (const TiltColumn& c : s.tilts) {
+      const double moved = values[c.block] - c.at;
+      A += moved * c.dA;
+      b += moved * c.db;
+      Z += moved * c.dA_instrument;
+    }
+    const Eigen::VectorXd e = b - A * y;
     // W = C^-1 with C as the least-squares problem whitens (at the
     // neighbours' pose, free of this sample's noise).
     const Eigen::MatrixXd L = residual_factor(s, y);
@@ -62,7 +72,17 @@ Sums accumulate(const Problem& problem, const std::vector<double>& values, doubl
         L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(L.rows(), L.cols()));
     const Eigen::MatrixXd W = Linv.transpose() * Linv;
     const double w = huber_weight(huber_scale, (Linv * e).norm(), e.size());
-    const Eigen::MatrixXd JA = -(s.A * map.dy), JZ = -(s.Z * map.dy);
+    Eigen::MatrixXd JA = -(A * map.dy), JZ = -(Z * map.dy);
+    // An angle's column (block_map puts the angles last): de/dg = db - dA y,
+    // and for the instruments the same at the neighbours' pose, which moves
+    // with the tilt as the sample's rows do but not with the sample's noise.
+    const auto first_tilt = static_cast<Eigen::Index>(map.touched.size() - s.tilts.size());
+    for (std::size_t k = 0; k < s.tilts.size(); ++k) {
+      const TiltColumn& c = s.tilts[k];
+      const Eigen::Index col = first_tilt + static_cast<Eigen::Index>(k);
+      JA.col(col) += c.db - c.dA * y;
+      JZ.col(col) += c.db_instrument - c.dA_instrument * y;
+    }
     add_score(map.touched, w * (JZ.transpose() * W), JA, JZ, e, w, sums);
   }
   // The exact conditions' residuals come whitened (W = I); their instrument
@@ -93,8 +113,12 @@ bool instrumentable(const Problem& problem) {
   if (problem.exact.empty() && problem.samples.empty()) return false;
   return std::all_of(problem.samples.begin(), problem.samples.end(),
                      [](const SampleRows& s) {
-                       return s.tilts.empty() && s.Z.rows() == s.A.rows() &&
-                              s.Z.cols() == s.A.cols();
+                       return s.Z.rows() == s.A.rows() && s.Z.cols() == s.A.cols() &&
+                              std::all_of(s.tilts.begin(), s.tilts.end(), [](const TiltColumn& c) {
+                                return c.dA_instrument.rows() == c.dA.rows() &&
+                                       c.dA_instrument.cols() == c.dA.cols() &&
+                                       c.db_instrument.size() == c.db.size();
+                              });
                      }) &&
          std::all_of(problem.exact.begin(), problem.exact.end(), [](const ExactSample& s) {
            return s.instrumented && std::all_of(s.tilt_slot.begin(), s.tilt_slot.end(),

@@ -25,6 +25,13 @@
 // over samples of s_i s_i^T with the score s_i = J_Z,i^T W_i e_i: with weak
 // excitation the model's meat understates the spread (peg radius 50 um
 // against an RMS of 89 um), the empirical one does not (70 um).
+//
+// A free tilt angle g enters the rows as A + (g - g0) dA_g (and b so);
+// J_A's column for it is db_g - dA_g y, and J_Z's the same with the
+// derivatives at the neighbours' pose. Least squares with both tilts free
+// had peg_length and surface_height -0.40 and +0.40 std off on average over
+// twenty logs (labels' segmentation, started at the tilts), the instrumented
+// root -0.06 and +0.06 (docs/accuracy.md).
 #pragma once
 
 #include <Eigen/Core>
@@ -43,8 +50,9 @@ struct InstrumentedSolve {
   Eigen::MatrixXd empirical;   ///< blocks x blocks (empirical meat)
 };
 
-/// Whether the problem is one the instrumented solve handles: no free tilt
-/// angles, instruments built for every sample with rows, and every sample
+/// Whether the problem is one the instrumented solve handles: instruments
+/// built for every sample with rows (with free tilt angles, their columns
+/// at the neighbours' pose too: TiltColumn), and every sample
 /// refined by exact conditions marked ExactSample::instrumented (those of a
 /// state without rows, beside the rows), whose instrument is its Jacobian at
 /// the neighbours' pose.

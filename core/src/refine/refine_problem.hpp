@@ -37,6 +37,11 @@ struct TiltColumn {
   double at = 0.0;
   Eigen::MatrixXd dA;
   Eigen::VectorXd db;
+  /// The same derivatives at the neighbours' pose (SampleRows::Z's): the
+  /// instruments' column for the angle, db_Z - dA_Z y, shares no noise with
+  /// the sample as Z does not.
+  Eigen::MatrixXd dA_instrument;
+  Eigen::VectorXd db_instrument;
 };
 
 /// One sample's rows. dA[k], db[k] are the derivatives along column k of a

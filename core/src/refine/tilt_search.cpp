@@ -9,6 +9,7 @@
 
 #include "contactid/errors.hpp"
 #include "contactid/parallel/parallel_for.hpp"
+#include "noise_level.hpp"
 #include "tilt_model.hpp"
 
 namespace contactid {
@@ -231,8 +232,14 @@ class PairSearch {
 // held at its value.
 constexpr int kMaxAlternations = 2;
 
-// Rounds of refining the tilts and segmenting again at the refined ones.
-constexpr int kMaxPolishRounds = 3;
+// Rounds of refining the tilts and segmenting again at the refined ones. A
+// round from a start degrees off can move the angles only part of the way
+// (both-tilt seed 119 of scripts/tilt_search_accuracy.py, refined with the
+// instruments: after 3 rounds the environment tilt still 2.2 deg off, the
+// refinement from there at the tilts but the segmentation, made at the
+// third round's angles, 38% right); the rounds stop as soon as the
+// segmentation stops changing, so only such starts take more.
+constexpr int kMaxPolishRounds = 6;
 
 // The refinement with the tilts the search is for, from the angles reached.
 RefinementOptions tilted_options(const RefinementOptions& refinement,
@@ -324,13 +331,9 @@ bool better(const Polished& a, const Polished& b) {
   return a.misfit < b.misfit;
 }
 
-// A fit at the noise level: chi2 within five of its own std (sqrt(2 dof))
-// of the dof. The misfit limit is looser, for noise models that are only
-// roughly right; above this a search in the other order is worth its time.
-bool at_noise_level(const Polished& p) {
-  if (!std::isfinite(p.misfit) || p.dof <= 0) return false;
-  return p.misfit <= 1.0 + 5.0 * std::sqrt(2.0 / p.dof);
-}
+// A fit at the noise level (noise_level.hpp); above it a search in the
+// other order, or from other cells, is worth its time.
+bool at_noise_level(const Polished& p) { return refinement::at_noise_level(p.misfit, p.dof); }
 
 bool has_lift_off(const DecoderNetwork& network) {
   for (const bool may : network.may_lift_off)

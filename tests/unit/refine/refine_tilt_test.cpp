@@ -7,8 +7,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <utility>
+#include <vector>
 
 #include "contactid/estimate/task_options.hpp"
+#include "contactid/refine/tilt_search.hpp"
 #include "refine_support.hpp"
 #include "tilt_model.hpp"
 
@@ -153,6 +157,100 @@ TEST(RefineTilt, OverSeedsTheTiltsAreRecoveredWithinTheirStdAndTheRigidBiasGoes)
   const double rms = std::sqrt(sum_sq / total);
   EXPECT_GT(rms, 0.7) << rms;
   EXPECT_LT(rms, 1.3) << rms;
+}
+
+// Both tilts free, the start where the tilt search leaves it: the labels'
+// segmentation and two-pass estimate of the poses untilted at the true
+// angles (about the true hole centre), the refinement started at those
+// angles, on the tilted poses.
+RefinementResult refine_from_the_tilts(const sim::SimResult& sim, bool instruments) {
+  const TaskConfig& task = example_task();
+  const std::vector<StateModel> states = task_states(task);
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(sim.trajectory)};
+  std::array<double, 4> angles{};
+  for (std::size_t k = 0; k < 4; ++k) angles[k] = truth(sim, kTiltNames[k]);
+  const Eigen::Vector3d pivot(truth(sim, "hole_center_x"), truth(sim, "hole_center_y"),
+                              truth(sim, "surface_height"));
+  const EstimationResult start =
+      estimate_segments(states, untilted_poses(poses, angles, pivot),
+                        segments_from_labels({sim.trajectory}), estimation_options(task));
+  RefinementOptions options = refinement_options(task);
+  options.grasp_tilt = options.environment_tilt = true;
+  options.tilt_pivot = {"hole_center_x", "hole_center_y", "surface_height"};
+  options.initial_tilt = angles;
+  options.instruments = instruments;
+  return refine(states, poses, start, default_noise(), options);
+}
+
+// Mean and the std of the mean of a sample.
+std::pair<double, double> mean_and_its_std(const std::vector<double>& v) {
+  double mean = 0.0, sq = 0.0;
+  for (const double x : v) mean += x / static_cast<double>(v.size());
+  for (const double x : v) sq += (x - mean) * (x - mean);
+  return {mean, std::sqrt(sq / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()))};
+}
+
+TEST(RefineTilt, WithBothTiltsFreeTheInstrumentsLeaveLengthAndHeightUnshifted) {
+  // A hole tilt of 2 deg and a grasp tilt of 1.5 deg, their directions
+  // turning from seed to seed, at the default noise. With both tilts free
+  // the weighted least squares put peg_length and surface_height off in
+  // opposite directions on average (twenty logs of
+  // scripts/tilt_search_accuracy.py: -0.40 and +0.40 std); the tilts'
+  // columns need their instruments too (TiltColumn::dA_instrument), and with
+  // them the shift goes (-0.06, +0.06 there). Bars: the instrumented answer
+  // is taken in every run (without the tilts' instruments it is not: the
+  // problem is not instrumentable), its mean error / std of L and h is
+  // within 3 / sqrt(seeds) of zero, and it moved from the least squares in
+  // the direction of that shift by more than 3 of the paired difference's
+  // own std of the mean (measured: L -0.30 +- 0.02, h +0.31 +- 0.02).
+  constexpr int kSeeds = 40;
+  const std::vector<std::string> names = tilted_parameters();
+  std::map<std::string, double> mean_iv, mean_ls;
+  std::vector<double> moved_length, moved_height;  // least squares minus instrumented
+  double sum_sq = 0.0;
+  int instrumented = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const double a = 2.0 * M_PI * seed / kSeeds, b = a + 2.0;
+    const sim::SimResult sim = sim::simulate(
+        tilted_config(1.5 * std::cos(b), 1.5 * std::sin(b), 2.0 * std::cos(a), 2.0 * std::sin(a),
+                      true, static_cast<std::uint64_t>(200 + seed)));
+    const RefinementResult iv = refine_from_the_tilts(sim, true);
+    const RefinementResult ls = refine_from_the_tilts(sim, false);
+    ASSERT_TRUE(iv.identifiable && ls.identifiable) << seed << ": " << iv.reason << ls.reason;
+    EXPECT_TRUE(iv.fits) << seed;
+    for (const std::string& note : iv.notes)
+      instrumented += note.rfind("instrumented (the neighbours' rows", 0) == 0;
+    std::map<std::string, double> z_iv, z_ls;
+    for (const std::string& name : names) {
+      ASSERT_TRUE(iv.parameters.count(name) && ls.parameters.count(name)) << seed << " " << name;
+      const RefinedParameter& p = iv.parameters.at(name);
+      const RefinedParameter& q = ls.parameters.at(name);
+      z_iv[name] = (p.value - truth(sim, name)) / p.std;
+      z_ls[name] = (q.value - truth(sim, name)) / q.std;
+      mean_iv[name] += z_iv[name] / kSeeds;
+      mean_ls[name] += z_ls[name] / kSeeds;
+      sum_sq += z_iv[name] * z_iv[name];
+    }
+    moved_length.push_back(z_ls["peg_length"] - z_iv["peg_length"]);
+    moved_height.push_back(z_ls["surface_height"] - z_iv["surface_height"]);
+  }
+  EXPECT_EQ(instrumented, kSeeds);
+  for (const std::string& name : names)
+    std::printf("%-20s mean error / std: instrumented %+.2f, least squares %+.2f\n", name.c_str(),
+                mean_iv[name], mean_ls[name]);
+  const auto [length, length_std] = mean_and_its_std(moved_length);
+  const auto [height, height_std] = mean_and_its_std(moved_height);
+  std::printf(
+      "least squares minus instrumented (in std): peg_length %+.3f +- %.3f, "
+      "surface_height %+.3f +- %.3f\n",
+      length, length_std, height, height_std);
+  EXPECT_LT(length, -3.0 * length_std);
+  EXPECT_GT(height, 3.0 * height_std);
+  for (const char* name : {"peg_length", "surface_height"})
+    EXPECT_LT(std::abs(mean_iv[name]), 3.0 / std::sqrt(kSeeds)) << name;
+  const double rms = std::sqrt(sum_sq / (kSeeds * static_cast<double>(names.size())));
+  EXPECT_GT(rms, 0.85) << rms;
+  EXPECT_LT(rms, 1.2) << rms;
 }
 
 TEST(RefineTilt, ATiltTheDataCannotPinIsDroppedWithANote) {

@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "build_budget.hpp"
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/segment/agreement.hpp"
+#include "noise_level.hpp"
 #include "refine_support.hpp"
 #include "tilt_model.hpp"
 
@@ -326,19 +328,41 @@ TEST(TiltSearch, WhenTheGraspsFirstEndsInAMisfitTheOtherOrderIsTaken) {
   EXPECT_TRUE(r.fits) << r.chi2 / r.dof;
 }
 
-TEST(TiltSearch, WhenTheGraspsFirstFitsOnlyAboveTheNoiseLevelTheOtherOrderIsTaken) {
+TEST(TiltSearch, APolishFromACellDegreesOffGoesOnUntilTheSegmentationSettles) {
   // Grasp (-1.59, 0.02) deg and hole (-1.48, 1.10) deg (scripts/tilt_search_accuracy.py,
-  // both-tilt seed 119): the grasp's grid first ends at the hole tilt 2 deg off
-  // with a tilted refinement inside the misfit limit (chi2/dof 2.58 over 1542
-  // dof, a third of the samples segmented free), far above the noise level;
-  // the other order finds the tilts. Without that trigger the search keeps the
-  // first answer (tried).
-  if (kSanitizedBuild) GTEST_SKIP() << "about 510 pipeline runs; the hole's search covers the code";
+  // both-tilt seed 119): the grasp's grid first ends at a cell 2 deg off in
+  // the hole tilt. Refined with the tilts' instruments, the polish from there
+  // moves the angles part of the way each round; after 3 rounds the
+  // refinement from the last segmentation reaches the tilts, but that
+  // segmentation, made at the third round's angles, is 38% right (tried).
+  // With the rounds going on until the segmentation settles, it is right.
+  // (Refined by least squares, this cell's polish ended 2 deg off at chi2/dof
+  // 2.58, and the noise-level trigger, below, sent the search to the other
+  // order.)
+  if (kSanitizedBuild) GTEST_SKIP() << "about 390 pipeline runs; the hole's search covers the code";
   const BothTiltCase c(-1.5856, 0.0154, -1.4838, 1.0956, 119);
   const TiltSearchResult search = c.search();
   ASSERT_TRUE(search.found) << search.note;
-  expect_taken_from_the_environments_grid_first(search, c.s);
+  EXPECT_GT(search.polish_rounds, 3);
+  EXPECT_TRUE(search.refinement_fits) << search.note;
+  EXPECT_GE(contact_agreement(search, c.s), 0.97);
   expect_both_tilts_recovered(search, c.s, c.setup, c.poses, c.options);
+}
+
+TEST(TiltSearch, TheNoiseLevelIsFiveStdOfChiSquareAboveItsDof) {
+  // chi2/dof 2.58 over 1542 dof, both-tilt seed 119's wrong answer with least
+  // squares, is 44 of chi2's std above the dof: not at the noise level,
+  // though within the misfit limit 4; the right answers' 0.94-1.02 over
+  // ~2680 dof are. The edge: 1 + 5 sqrt(2 / dof).
+  EXPECT_FALSE(refinement::at_noise_level(2.58, 1542.0));
+  EXPECT_TRUE(refinement::at_noise_level(0.94, 2679.0));
+  EXPECT_TRUE(refinement::at_noise_level(1.02, 2689.0));
+  const double edge = 1.0 + 5.0 * std::sqrt(2.0 / 1800.0);
+  EXPECT_TRUE(refinement::at_noise_level(edge - 1e-9, 1800.0));
+  EXPECT_FALSE(refinement::at_noise_level(edge + 1e-9, 1800.0));
+  EXPECT_FALSE(refinement::at_noise_level(std::numeric_limits<double>::infinity(), 1800.0));
+  EXPECT_FALSE(refinement::at_noise_level(std::numeric_limits<double>::quiet_NaN(), 1800.0));
+  EXPECT_FALSE(refinement::at_noise_level(1.0, 0.0));
 }
 
 TEST(TiltSearch, WhenNeitherOrdersBestCellLeadsToAFitOtherPlausibleCellsArePolished) {

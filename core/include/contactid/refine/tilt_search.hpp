@@ -76,7 +76,7 @@ struct TiltSearchResult {
   bool environment_first = false;
   /// After the grid: how many times the tilts were refined from the start
   /// and the poses segmented again at the refined angles (until the
-  /// segmentation stopped changing, at most 3). `angles` and `pivot`
+  /// segmentation stopped changing, at most 6). `angles` and `pivot`
   /// are the last round's of the polish taken.
   int polish_rounds = 0;
   /// The polish is run with the decoder's lift-off as configured and, when
