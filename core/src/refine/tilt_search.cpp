@@ -419,7 +419,7 @@ class StartSearch {
     if (options_.environment) {
       const auto seen = pivot_of(cell.outcome.estimate, refinement_.tilt_pivot);
       if (!seen) {
-        out.note = "the best cell's estimate has no value for the tilt pivot";
+        out.note = "the cell's estimate has no value for the tilt pivot";
         return out;
       }
       pivot = about_ + refinement::tilt_rotation(angles[2], angles[3]) * (*seen - about_);
@@ -473,8 +473,8 @@ class StartSearch {
 bool settled(const Attempt& a) { return a.found && a.polished.fits && at_noise_level(a.polished); }
 
 // How many more plausible cells are polished when neither order's answer
-// settles: each costs a polish (up to 4 segmentations and refinements, twice
-// with the lift-off), about a tenth of a both-tilt search.
+// settles: each costs a polish (up to 7 segmentations and 6 refinements,
+// twice with the lift-off) and its judgement.
 constexpr std::size_t kMaxOtherCells = 3;
 
 // The plausible cells no polish started from, the smallest rigid misfit first
@@ -548,9 +548,9 @@ TiltSearchResult search_tilt(const SegmentationSetup& setup,
   // tilt of 2.85 deg, none of 185 cells plausible), while the environment's
   // grid, the grasp upright, finds one. The same when the refinement fits
   // but not at the noise level: the misfit limit lets through an answer
-  // degrees off in the hole tilt (seed 119: chi2/dof 2.58, a third of the
-  // samples segmented free). The one that fits, with the smaller chi2/dof,
-  // is taken; the grasp's first on a tie.
+  // degrees off in the hole tilt (seed 119 with the tilts refined by least
+  // squares: chi2/dof 2.58, a third of the samples segmented free). The one that fits, with the
+  // smaller chi2/dof, is taken; the grasp's first on a tie.
   if (both && !settled(chosen)) {
     Attempt other = starts.in_order({2, 0});
     if (other.found) polished_from.push_back(other.start);
