@@ -73,6 +73,12 @@ def main(folder):
     print(f"  incremental engine / likelihood_scores as it is (all fitted): {inc / lik:6.2f}x")
     print(f"  incremental engine / likelihood_scores as it is (globals fixed): "
           f"{inc / lik_fixed:6.2f}x")
+    lik_scratch = per_second("BM_LikelihoodScoresGlobalsFixedFromScratch")
+    lik_bare = per_second("BM_LikelihoodScoresGlobalsFixedScoresOnly")
+    print(f"  likelihood_scores (globals fixed), moving-window fits / every window from "
+          f"scratch: {lik_fixed / lik_scratch:6.2f}x")
+    print(f"  likelihood_scores (globals fixed), scores alone / with the windows' diagnostics: "
+          f"{lik_bare / lik_fixed:6.2f}x")
 
     pipeline = sorted((b["samples"], seconds(b, "cpu_time"), b.get("peak_rss_MB", math.nan))
                       for n, b in runs.items() if n.startswith("BM_Pipeline/"))

@@ -1,8 +1,12 @@
-// The segmentation's scoring as it is now (likelihood_scores, every window
-// solved from scratch, plus the per-sample residual covariance), on the
-// peg-in-hole network's contact states: with every unknown fitted (the
-// loop's first pass) and with the global parameters fixed at their true
-// values (the later passes). Items are samples of the whole network.
+// The segmentation's scoring (likelihood_scores: the windows' unweighted
+// fits, the per-sample residual covariance and whitening, the whitened fits
+// by the moving window), on the peg-in-hole network's contact states: with
+// every unknown fitted and with the global parameters fixed at their true
+// values (the loop's rounds). In the same process, the same scores with
+// every window fitted from its own rows (the reference path,
+// ScoreSettings::incremental_windows false: the code before 2026-12-24) and
+// without the windows' diagnostics (the loop's start and the tilt search's
+// cells). Items are samples of the whole network.
 #include <benchmark/benchmark.h>
 
 #include "contactid/segment/state_scores.hpp"
@@ -35,10 +39,10 @@ const Network& network() {
   return n;
 }
 
-void run_scores(benchmark::State& st, const FixedValues& fixed) {
+void run_scores(benchmark::State& st, const FixedValues& fixed,
+                const ScoreSettings& settings = {}) {  // window 30
   const Network& n = network();
   const PoseNoise noise{5e-5, 0.05 * sim::kDeg, 0};
-  const ScoreSettings settings;  // window 30
   for (auto _ : st)
     for (const auto& s : n.states) {
       StateScores scores = likelihood_scores(s, n.poses, fixed, noise, settings);
@@ -55,6 +59,20 @@ BENCHMARK(BM_LikelihoodScoresAllFitted)->Unit(benchmark::kMillisecond);
 
 void BM_LikelihoodScoresGlobalsFixed(benchmark::State& st) { run_scores(st, network().globals); }
 BENCHMARK(BM_LikelihoodScoresGlobalsFixed)->Unit(benchmark::kMillisecond);
+
+void BM_LikelihoodScoresGlobalsFixedFromScratch(benchmark::State& st) {
+  ScoreSettings settings;
+  settings.incremental_windows = false;
+  run_scores(st, network().globals, settings);
+}
+BENCHMARK(BM_LikelihoodScoresGlobalsFixedFromScratch)->Unit(benchmark::kMillisecond);
+
+void BM_LikelihoodScoresGlobalsFixedScoresOnly(benchmark::State& st) {
+  ScoreSettings settings;
+  settings.window_diagnostics = false;
+  run_scores(st, network().globals, settings);
+}
+BENCHMARK(BM_LikelihoodScoresGlobalsFixedScoresOnly)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace contactid

@@ -128,6 +128,11 @@ class PairSearch {
     // scripts/tilt_search_accuracy.py) left no cell near the truth whose
     // rigid refinement fits. The polish runs both with it and without.
     one_thread_.network.may_lift_off.clear();
+    // A cell is judged by its likelihood, its rigid fit and its pivot: the
+    // windows' diagnostics and per-window estimates, a fifth of a rigid
+    // pipeline's time (perf, 2026-12-24), are for a report no cell has.
+    one_thread_.scores.window_diagnostics = false;
+    one_thread_.estimation.window = 0;
     without_lift_off_ = setup;
     without_lift_off_.network.may_lift_off.clear();
   }

@@ -209,11 +209,13 @@ std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
     std::vector<PoseRowsForScoring> rows(stretches.size());
     parallel_for(stretches.size(), setup.estimation.threads,
                  [&](std::size_t t) { rows[t] = pose_rows_for_scoring(state, stretches[t]); });
+    ScoreSettings scores_only = setup.scores;
+    scores_only.window_diagnostics = false;
     parallel_for(of_state.size(), setup.estimation.threads, [&](std::size_t q) {
       Proposal& p = proposals[of_state[q]];
       for (std::size_t t = 0; t < stretches.size(); ++t)
         for (double v :
-             likelihood_scores(state, stretches[t], p.values, noise, setup.scores, &rows[t]).score)
+             likelihood_scores(state, stretches[t], p.values, noise, scores_only, &rows[t]).score)
           p.support += std::max(v, 0.0);
     });
   }

@@ -11,82 +11,12 @@
 #include "contactid/segment/state_rows.hpp"
 #include "contactid/solve/solve.hpp"
 #include "contactid/window/small_svd.hpp"
+#include "window_fits.hpp"
 
 namespace contactid {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Relative pivot threshold of the window fits: below it a direction is not
-// fitted (it then leaves the residual as it is and takes no degree of freedom).
-constexpr double kRankThreshold = 1e-9;
-
-struct BlockFit {
-  Eigen::VectorXd x;
-  double chi2 = kNaN;
-  Eigen::Index rank = 0;
-  double condition = kNaN;
-};
-
-// Least squares of b ~ A x on column-scaled A with rank detection.
-BlockFit fit_block(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                   const Eigen::Ref<const Eigen::VectorXd>& b) {
-  BlockFit fit;
-  const Eigen::Index k = A.cols();
-  if (A.rows() == 0) {
-    // A window of excluded samples only (outliers): nothing determined.
-    fit.x = Eigen::VectorXd::Zero(k);
-    fit.condition = std::numeric_limits<double>::infinity();
-    return fit;
-  }
-  if (k == 0) {
-    fit.chi2 = b.squaredNorm();
-    fit.condition = 1.0;
-    return fit;
-  }
-  Eigen::VectorXd scale = A.colwise().norm().transpose();
-  for (Eigen::Index j = 0; j < k; ++j)
-    if (!(scale(j) > 0.0)) scale(j) = 1.0;
-  const Eigen::MatrixXd As = A * scale.cwiseInverse().asDiagonal();
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(As.rows(), k);
-  qr.setThreshold(kRankThreshold);
-  qr.compute(As);
-  fit.rank = qr.rank();
-  fit.x = qr.solve(b).cwiseQuotient(scale);
-  fit.chi2 = (b - A * fit.x).squaredNorm();
-  const Eigen::Index r = std::min<Eigen::Index>(k, As.rows());
-  // Fewer rows than unknowns: s_min is 0.
-  if (r == k) {
-    const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(k, k).triangularView<Eigen::Upper>();
-    fit.condition = window::condition_number(R);
-  } else {
-    fit.condition = std::numeric_limits<double>::infinity();
-  }
-  return fit;
-}
-
-// R^2 = 1 - SSR / SST with SST about the mean of each row kind.
-double centred_r2_of(const Eigen::Ref<const Eigen::VectorXd>& b,
-                     const Eigen::Ref<const Eigen::VectorXd>& e, const std::vector<int>& kinds,
-                     Eigen::Index first_row) {
-  std::vector<std::pair<double, int>> sums;
-  auto slot = [&](int kind) -> std::pair<double, int>& {
-    if (static_cast<std::size_t>(kind) >= sums.size())
-      sums.resize(static_cast<std::size_t>(kind) + 1, {0.0, 0});
-    return sums[static_cast<std::size_t>(kind)];
-  };
-  for (Eigen::Index i = 0; i < b.size(); ++i) {
-    auto& s = slot(kinds[static_cast<std::size_t>(first_row + i)]);
-    s.first += b(i);
-    s.second += 1;
-  }
-  double sst = 0.0;
-  for (Eigen::Index i = 0; i < b.size(); ++i) {
-    const auto& s = slot(kinds[static_cast<std::size_t>(first_row + i)]);
-    const double d = b(i) - s.first / s.second;
-    sst += d * d;
-  }
-  return sst > 0.0 ? 1.0 - e.squaredNorm() / sst : kNaN;
-}
 
 std::size_t expected_rows(const StateModel& state) {
   std::size_t rows = 0;
@@ -136,6 +66,7 @@ class FittedStarts {
 
   std::size_t size() const { return first_.size(); }
   std::size_t operator[](std::size_t k) const { return first_[k]; }
+  const std::vector<std::size_t>& all() const { return first_; }
 
   /// Index of the first fitted start at or after `start` (start <= last).
   std::size_t first_at_or_after(std::size_t start) const {
@@ -266,25 +197,28 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   Eigen::MatrixXd A_ext(rows.A.rows(), free_count + nf);
   A_ext.leftCols(free_count) = columns_of(rows.A, cols.free);
   own_rows.A.resize(0, 0);  // not needed any more: A_ext has it
-  auto block_rows = [&](std::size_t first, std::size_t count) {
-    return std::pair<Eigen::Index, Eigen::Index>{rows.offset[first],
-                                                 rows.offset[first + count] - rows.offset[first]};
-  };
-  auto full_unknowns = [&](const Eigen::VectorXd& x_free) {
-    Eigen::VectorXd y(static_cast<Eigen::Index>(rows.unknowns.size()));
+  auto full_unknowns = [&](const Eigen::VectorXd& x_free, Eigen::VectorXd& y) {
+    y.resize(static_cast<Eigen::Index>(rows.unknowns.size()));
     for (std::size_t j = 0; j < cols.fixed.size(); ++j)
       y(cols.fixed[j]) = cols.fixed_values(static_cast<Eigen::Index>(j));
     for (std::size_t j = 0; j < cols.free.size(); ++j)
       y(cols.free[j]) = x_free.size() ? x_free(static_cast<Eigen::Index>(j)) : 0.0;
-    return y;
   };
 
   // Unweighted fits give the unknowns at which each sample's row covariance
   // is evaluated (the covariance depends on them only through lever arms).
+  // These stay each window's own (from scratch, whatever
+  // incremental_windows says): unweighted, with every unknown free, windows
+  // reach condition numbers far beyond 1e5, where no double-precision
+  // solver pins the estimate down, and the moving window's, as good, moved
+  // the scores by up to 5e-5 relative (docs/performance.md).
+  const std::vector<std::size_t>& fitted = starts.all();
+  const Eigen::MatrixXd no_prior;
   std::vector<Eigen::VectorXd> reference(starts.size());
-  for (std::size_t k = 0; k < starts.size(); ++k) {
-    const auto [r0, m] = block_rows(starts[k], W);
-    reference[k] = fit_block(A_ext.leftCols(free_count).middleRows(r0, m), b.segment(r0, m)).x;
+  {
+    const scoring::WindowRows unweighted{A_ext.leftCols(free_count), b, rows.offset, no_prior};
+    std::vector<scoring::BlockFit> fits = scoring::fit_windows(unweighted, fitted, W, false, false);
+    for (std::size_t k = 0; k < fits.size(); ++k) reference[k] = std::move(fits[k].x);
   }
 
   // The fixed values may move within their uncertainty: their deviations
@@ -309,26 +243,28 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   Eigen::VectorXd bw = b;
   std::vector<unsigned char> usable(n, 0);
   std::vector<Eigen::Index> usable_rows(n + 1, 0);  // prefix sums
-  // residual_covariance's values, its buffers kept from sample to sample.
+  // residual_covariance's values, its buffers kept from sample to sample
+  // (Aw and bw hold A_ext and b already: each sample's rows are whitened in
+  // place, the arithmetic of solve() without its temporary).
   SensitiveRowsAt sensitive_rows(state);
   PoseSensitiveRows sensitive;
   Eigen::MatrixXd J, C;
+  Eigen::VectorXd y;
+  Eigen::LLT<Eigen::MatrixXd> llt;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Index r0 = rows.offset[i], m = rows.rows_of(i);
     bool ok = m > 0;
     if (ok) {
-      const Eigen::VectorXd y =
-          full_unknowns(reference[fitted_window_of(i, WindowAlignment::centered)]);
+      full_unknowns(reference[fitted_window_of(i, WindowAlignment::centered)], y);
       if (!precomputed) sensitive_rows(poses[i], sensitive);
       residual_covariance_of(precomputed ? precomputed->sensitive[i] : sensitive, y, noise, m, J,
                              C);
-      Eigen::LLT<Eigen::MatrixXd> llt;
       if (C.size() > 0) llt.compute(C);
       ok = C.size() > 0 && llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0;
       if (ok) {
         // A state with every unknown fixed has no columns: nothing to whiten.
-        if (A_ext.cols() > 0) Aw.middleRows(r0, m) = llt.matrixL().solve(A_ext.middleRows(r0, m));
-        bw.segment(r0, m) = llt.matrixL().solve(b.segment(r0, m));
+        if (A_ext.cols() > 0) llt.matrixL().solveInPlace(Aw.middleRows(r0, m));
+        llt.matrixL().solveInPlace(bw.segment(r0, m));
         ok = Aw.middleRows(r0, m).allFinite() && bw.segment(r0, m).allFinite();
       }
     }
@@ -340,21 +276,13 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     usable_rows[i + 1] = usable_rows[i] + (ok ? m : 0);
   }
 
-  std::vector<BlockFit> fits(starts.size());
+  const bool diagnostics = settings.window_diagnostics;
+  const std::vector<scoring::BlockFit> fits = scoring::fit_windows(
+      {Aw, bw, rows.offset, prior}, fitted, W, diagnostics, settings.incremental_windows);
   std::vector<double> per_dof(starts.size(), std::numeric_limits<double>::infinity());
   std::vector<double> inflation(starts.size(), 1.0);
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const std::size_t j = starts[k];
-    const auto [r0, m] = block_rows(j, W);
-    if (np > 0) {
-      Eigen::MatrixXd Ab(m + np, Aw.cols());
-      Ab << Aw.middleRows(r0, m), prior;
-      Eigen::VectorXd bb(m + np);
-      bb << bw.segment(r0, m), Eigen::VectorXd::Zero(np);
-      fits[k] = fit_block(Ab, bb);
-    } else {
-      fits[k] = fit_block(Aw.middleRows(r0, m), bw.segment(r0, m));
-    }
     const double used = static_cast<double>(usable_rows[j + W] - usable_rows[j] + np);
     const double dof = used - static_cast<double>(fits[k].rank);
     if (dof > 0.0) {
@@ -363,25 +291,24 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     }
   }
 
-  // R^2 of each fitted window, computed once: with a stride, about `stride`
-  // samples take their diagnostics from one window, and its O(W) residual
-  // would otherwise be formed again for each.
-  std::vector<double> r2(starts.size(), kNaN);
-  std::vector<unsigned char> r2_known(starts.size(), 0);
-  for (std::size_t i = 0; i < n; ++i) {
+  // R^2 of each fitted window that some sample reads, of the unweighted
+  // rows at the window's estimate.
+  std::vector<Eigen::VectorXd> r2_at(starts.size());
+  for (std::size_t i = 0; i < n && diagnostics; ++i) {
     const std::size_t a = fitted_window_of(i, settings.alignment);
-    if (std::isfinite(per_dof[a])) {
+    if (std::isfinite(per_dof[a]) && r2_at[a].size() == 0) r2_at[a] = fits[a].x;
+  }
+  const std::vector<double> r2 =
+      scoring::window_r2({A_ext, b, rows.offset, no_prior}, rows.row_kind, fitted, W, r2_at,
+                         settings.incremental_windows);
+  r2_at.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = diagnostics ? fitted_window_of(i, settings.alignment) : 0;
+    if (diagnostics && std::isfinite(per_dof[a])) {
       const double dof = fits[a].chi2 / per_dof[a];
       out.windows.residual_std[i] = std::sqrt(per_dof[a]);
       out.windows.condition[i] = fits[a].condition;
       out.windows.accepted[i] = fits[a].chi2 <= chi2_quantile(dof, kAcceptanceZ);
-      if (!r2_known[a]) {
-        const auto [r0, m] = block_rows(starts[a], W);
-        r2[a] =
-            centred_r2_of(b.segment(r0, m), b.segment(r0, m) - A_ext.middleRows(r0, m) * fits[a].x,
-                          rows.row_kind, r0);
-        r2_known[a] = 1;
-      }
       out.windows.r2[i] = r2[a];
     }
     if (!usable[i]) {

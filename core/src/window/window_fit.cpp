@@ -45,7 +45,7 @@ void slide(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, std::span<const i
 
 }  // namespace
 
-WindowFit fit_window(const RowFactor& factor, double rank_threshold) {
+WindowFit fit_window(const RowFactor& factor, double rank_threshold, bool with_condition) {
   WindowFit fit;
   const Eigen::Index k = factor.unknowns();
   const FactorMatrix& T = factor.triangle();
@@ -62,7 +62,9 @@ WindowFit fit_window(const RowFactor& factor, double rank_threshold) {
   const SmallMatrix S = T.topLeftCorner(k, k) * scale.cwiseInverse().asDiagonal();
   const UnknownVector rhs = T.col(k).head(k);
   const double inf = std::numeric_limits<double>::infinity();
-  if (factor.rows() >= static_cast<std::size_t>(k)) {
+  if (with_condition && factor.rows() < static_cast<std::size_t>(k)) {
+    fit.condition = inf;  // the scratch fit's R has fewer than k rows
+  } else if (with_condition) {
     // Fast path: the scaled columns have unit norm, so s_max >= 1 and every
     // pivot of a pivoted QR is >= s_min >= 1 / condition relative to the
     // first (|R_11| = 1): below 1 / rank_threshold the rank is full, the
@@ -75,8 +77,6 @@ WindowFit fit_window(const RowFactor& factor, double rank_threshold) {
       fit.chi2 = residual_sum_of_squares(factor, fit.x);
       return fit;
     }
-  } else {
-    fit.condition = inf;  // the scratch fit's R has fewer than k rows
   }
   Eigen::ColPivHouseholderQR<SmallMatrix> qr(k, k);
   qr.setThreshold(rank_threshold);

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "contactid/segment/state_rows.hpp"
 #include "contactid/segment/state_scores.hpp"
+#include "noisy_insertion.hpp"
 #include "peg_support.hpp"
 
 namespace contactid {
@@ -196,6 +200,109 @@ TEST(LikelihoodScores, PrecomputedPoseRowsGiveTheSameScoresToTheBit) {
       pose_rows_for_scoring(test::c1_tangent(), std::span<const PoseMatrix>(poses).first(50));
   EXPECT_THROW(likelihood_scores(test::c1_tangent(), poses, fixed, noise, settings, &short_rows),
                std::invalid_argument);
+}
+
+// The whitened window fits and R^2 by a moving window (the default) against
+// each window fitted from its own rows (the reference,
+// ScoreSettings::incremental_windows false): every state, globals fitted,
+// fixed, and fixed with a covariance (prior rows), strides 1 and 3,
+// excluded samples in the log, three logs. The two are the same least
+// squares in another order of operations, so they agree to rounding:
+// scores, R^2, residual std and condition numbers to 1e-9 relative with
+// globals held fixed (the loop's rounds), and the acceptance the same. With
+// every unknown free the windows' condition numbers reach 1.6e7 (c1) and
+// 4e4 (c23), and the rounding moves scores by up to 3.6e-8 relative
+// (measured): 1e-7 there.
+TEST(LikelihoodScores, TheMovingWindowFitsAreTheFromScratchFitsToRounding) {
+  auto expect_close = [](const std::vector<double>& got, const std::vector<double>& want,
+                         const std::string& what, double tolerance) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      if (std::isnan(want[i])) {
+        EXPECT_TRUE(std::isnan(got[i])) << what << " sample " << i;
+        continue;
+      }
+      if (std::isinf(want[i])) {
+        EXPECT_EQ(got[i], want[i]) << what << " sample " << i;
+        continue;
+      }
+      worst = std::max(worst, std::abs(got[i] - want[i]) / std::max(1.0, std::abs(want[i])));
+    }
+    EXPECT_LT(worst, tolerance) << what;
+  };
+  std::size_t compared = 0;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const auto sim = sim::simulate(test::noisy_insertion(seed, seed == 3 ? 3 : 1));
+    auto poses = to_matrices(sim.trajectory);
+    for (std::size_t i = 200; i < 210; ++i) poses[i].excluded = true;
+    FixedValues fixed, with_covariance;
+    for (const auto& [name, v] : sim.truth.parameters) {
+      fixed.values[name] = v + 1e-4;
+      with_covariance.values[name] = v;
+      with_covariance.covariance[name][name] = 1e-8;
+    }
+    for (const std::size_t stride : {1u, 3u})
+      for (const StateModel& state :
+           {test::c1_tangent(), test::c2_tangent(), test::c3_tangent(), test::c23_tangent()})
+        for (const FixedValues* values :
+             {&fixed, &with_covariance, static_cast<FixedValues*>(nullptr)}) {
+          const FixedValues none;
+          const FixedValues& v = values ? *values : none;
+          ScoreSettings settings;
+          settings.window_stride = stride;
+          ASSERT_TRUE(settings.incremental_windows);  // the default
+          const StateScores moving = likelihood_scores(state, poses, v, kNoise, settings);
+          settings.incremental_windows = false;
+          const StateScores scratch = likelihood_scores(state, poses, v, kNoise, settings);
+          const std::string what = "seed " + std::to_string(seed) + " " + state.name + " stride " +
+                                   std::to_string(stride) +
+                                   (values == &fixed             ? " fixed"
+                                    : values == &with_covariance ? " fixed with covariance"
+                                                                 : " fitted");
+          const double tolerance = values ? 1e-9 : 1e-7;
+          expect_close(moving.score, scratch.score, what + ": score", tolerance);
+          expect_close(moving.windows.r2, scratch.windows.r2, what + ": R^2", tolerance);
+          expect_close(moving.windows.residual_std, scratch.windows.residual_std,
+                       what + ": residual std", tolerance);
+          std::vector<double> relative_moving, relative_scratch;
+          for (std::size_t i = 0; i < poses.size(); ++i) {
+            const double c = scratch.windows.condition[i];
+            relative_scratch.push_back(std::isfinite(c) ? 1.0 : c);
+            relative_moving.push_back(std::isfinite(c) ? moving.windows.condition[i] / c
+                                                       : moving.windows.condition[i]);
+          }
+          expect_close(relative_moving, relative_scratch, what + ": condition", tolerance);
+          EXPECT_EQ(moving.windows.accepted, scratch.windows.accepted) << what;
+          ++compared;
+        }
+  }
+  EXPECT_EQ(compared, 72u);
+}
+
+// The loop's start reads the scores alone: without the diagnostics they are
+// the same to rounding (the window's estimate by the pivoted QR instead of
+// back substitution), and the diagnostics are left unset.
+TEST(LikelihoodScores, ScoresWithoutDiagnosticsAreTheSameScores) {
+  const auto sim = sim::simulate(test::noisy_insertion(2, 3));
+  const auto poses = to_matrices(sim.trajectory);
+  FixedValues fixed;
+  for (const auto& [name, v] : sim.truth.parameters) fixed.values[name] = v + 1e-4;
+  for (const StateModel& state : {test::c1_tangent(), test::c23_tangent()}) {
+    ScoreSettings settings;
+    const StateScores full = likelihood_scores(state, poses, fixed, kNoise, settings);
+    settings.window_diagnostics = false;
+    const StateScores bare = likelihood_scores(state, poses, fixed, kNoise, settings);
+    ASSERT_EQ(bare.score.size(), full.score.size());
+    for (std::size_t i = 0; i < full.score.size(); ++i) {
+      EXPECT_NEAR(bare.score[i], full.score[i], 1e-9 * std::max(1.0, std::abs(full.score[i])))
+          << state.name << " sample " << i;
+      EXPECT_TRUE(std::isnan(bare.windows.r2[i]) && std::isnan(bare.windows.condition[i]) &&
+                  std::isnan(bare.windows.residual_std[i]) && !bare.windows.accepted[i])
+          << state.name << " sample " << i;
+      EXPECT_TRUE(std::isfinite(full.windows.condition[i])) << state.name << " sample " << i;
+    }
+  }
 }
 
 }  // namespace

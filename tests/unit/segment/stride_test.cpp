@@ -1,5 +1,5 @@
 // The window stride of the likelihood scores (issues 5 and 10): stride 1 is
-// the computation over every window start, exactly; a longer stride covers
+// the computation over every window start (to rounding); a longer stride covers
 // every sample and, on a high-rate log, segments and estimates as stride 1.
 #include <gtest/gtest.h>
 
@@ -79,7 +79,11 @@ std::vector<double> every_window_scores(const StateModel& state, std::span<const
   return scores;
 }
 
-TEST(WindowStride, StrideOneIsTheComputationOverEveryWindowExactly) {
+// The fits are the moving window's (state_scores.hpp), the reference's each
+// window's own: the same least squares, so equal to rounding. With every
+// unknown free (as here) the windows' condition numbers reach 1e7 and the
+// rounding moves scores by up to ~1e-8 (LikelihoodScores.TheMovingWindowFits...).
+TEST(WindowStride, StrideOneIsTheComputationOverEveryWindow) {
   const auto sim = sim::simulate(noisy(3));
   const auto poses = to_matrices(sim.trajectory);
   ScoreSettings settings;
@@ -89,7 +93,8 @@ TEST(WindowStride, StrideOneIsTheComputationOverEveryWindowExactly) {
     const StateScores got = likelihood_scores(state, poses, {}, kNoise, settings);
     ASSERT_EQ(got.score.size(), expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i)
-      ASSERT_EQ(got.score[i], expected[i]) << state.name << " sample " << i;
+      ASSERT_NEAR(got.score[i], expected[i], 1e-7 * std::max(1.0, std::abs(expected[i])))
+          << state.name << " sample " << i;
     // The default settings are stride 1.
     EXPECT_EQ(likelihood_scores(state, poses, {}, kNoise, ScoreSettings{}).score, got.score);
   }

@@ -43,6 +43,19 @@ struct ScoreSettings {
   /// them all.
   std::size_t window_stride = 1;
   WindowAlignment alignment = WindowAlignment::centered;
+  /// likelihood method: the whitened window fits and their R^2 by a moving
+  /// window (each sample's rows reduced once, window::SlidingWindowQR);
+  /// false: each window from its own rows, the reference the tests compare
+  /// the moving window with (the same definitions, equal to rounding). The
+  /// unweighted fits that place each sample's row covariance are each
+  /// window's own either way (state_scores.cpp says why).
+  bool incremental_windows = true;
+  /// likelihood method: false gives the scores only, the windows'
+  /// diagnostics (R^2, condition number, residual std, acceptance) left
+  /// NaN and 0, and saves each window's condition number (an SVD) and R^2:
+  /// the loop's start sums the scores of ~40 proposals per state and reads
+  /// nothing else.
+  bool window_diagnostics = true;
   double outlier_scale = 3.0;  ///< kappa: spread of unexplained residuals, in noise stds
   double residual_cap = 25.0;  ///< cap on e^2 per row
   // paper method

@@ -42,7 +42,11 @@ struct WindowFit {
   double condition = 0.0;
 };
 
-WindowFit fit_window(const RowFactor& factor, double rank_threshold = kRankThreshold);
+/// \param with_condition false: `condition` is left 0 and the fit always
+/// takes the pivoted QR (cheaper than the condition number's SVD when only
+/// the estimate is wanted).
+WindowFit fit_window(const RowFactor& factor, double rank_threshold = kRankThreshold,
+                     bool with_condition = true);
 
 /// |b - A x|^2 over the factor's rows.
 double residual_sum_of_squares(const RowFactor& factor, const Eigen::Ref<const Eigen::VectorXd>& x);

@@ -1,0 +1,172 @@
+#include "window_fits.hpp"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+
+#include "contactid/window/sliding_window.hpp"
+#include "contactid/window/small_svd.hpp"
+#include "contactid/window/window_fit.hpp"
+
+namespace contactid::scoring {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::pair<Eigen::Index, Eigen::Index> rows_of_window(std::span<const Eigen::Index> offset,
+                                                     std::size_t start, std::size_t W) {
+  return {offset[start], offset[start + W] - offset[start]};
+}
+
+// R^2 = 1 - SSR / SST with SST about the mean of each row kind.
+double centred_r2_of(const Eigen::Ref<const Eigen::VectorXd>& b,
+                     const Eigen::Ref<const Eigen::VectorXd>& e, std::span<const int> kinds,
+                     Eigen::Index first_row) {
+  std::vector<std::pair<double, int>> sums;
+  auto slot = [&](int kind) -> std::pair<double, int>& {
+    if (static_cast<std::size_t>(kind) >= sums.size())
+      sums.resize(static_cast<std::size_t>(kind) + 1, {0.0, 0});
+    return sums[static_cast<std::size_t>(kind)];
+  };
+  for (Eigen::Index i = 0; i < b.size(); ++i) {
+    auto& s = slot(kinds[static_cast<std::size_t>(first_row + i)]);
+    s.first += b(i);
+    s.second += 1;
+  }
+  double sst = 0.0;
+  for (Eigen::Index i = 0; i < b.size(); ++i) {
+    const auto& s = slot(kinds[static_cast<std::size_t>(first_row + i)]);
+    const double d = b(i) - s.first / s.second;
+    sst += d * d;
+  }
+  return sst > 0.0 ? 1.0 - e.squaredNorm() / sst : kNaN;
+}
+
+// Whether a bounded factor holds these rows (else: from scratch).
+bool factor_holds(Eigen::Index columns, std::span<const int> row_kind) {
+  if (columns > window::kMaxUnknowns) return false;
+  return std::all_of(row_kind.begin(), row_kind.end(),
+                     [](int kind) { return kind >= 0 && kind < window::kMaxRowKinds; });
+}
+
+// Slides a window of W samples over the rows and calls visit(j, factor) for
+// the window that starts at starts[j].
+template <class Visit>
+void slide_to_starts(const WindowRows& rows, std::span<const int> row_kind,
+                     std::span<const std::size_t> starts, std::size_t W, Visit&& visit) {
+  const bool kinds = !row_kind.empty();
+  window::SlidingWindowQR queue(rows.A.cols(), W, kinds);
+  const std::size_t n = rows.offset.size() - 1;
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < n && next < starts.size(); ++i) {
+    const Eigen::Index r0 = rows.offset[i], m = rows.offset[i + 1] - r0;
+    queue.push(rows.A.middleRows(r0, m), rows.b.segment(r0, m),
+               kinds ? row_kind.subspan(static_cast<std::size_t>(r0), static_cast<std::size_t>(m))
+                     : std::span<const int>());
+    if (i + 1 >= W && i + 1 - W == starts[next]) visit(next++, queue.current());
+  }
+}
+
+}  // namespace
+
+BlockFit fit_block(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                   const Eigen::Ref<const Eigen::VectorXd>& b, bool with_condition) {
+  BlockFit fit;
+  const Eigen::Index k = A.cols();
+  if (A.rows() == 0) {
+    // A window of excluded samples only (outliers): nothing determined.
+    fit.x = Eigen::VectorXd::Zero(k);
+    fit.condition = std::numeric_limits<double>::infinity();
+    return fit;
+  }
+  if (k == 0) {
+    fit.chi2 = b.squaredNorm();
+    fit.condition = 1.0;
+    return fit;
+  }
+  Eigen::VectorXd scale = A.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < k; ++j)
+    if (!(scale(j) > 0.0)) scale(j) = 1.0;
+  const Eigen::MatrixXd As = A * scale.cwiseInverse().asDiagonal();
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(As.rows(), k);
+  qr.setThreshold(window::kRankThreshold);
+  qr.compute(As);
+  fit.rank = qr.rank();
+  fit.x = qr.solve(b).cwiseQuotient(scale);
+  fit.chi2 = (b - A * fit.x).squaredNorm();
+  if (!with_condition) return fit;
+  // Fewer rows than unknowns: s_min is 0.
+  if (As.rows() >= k) {
+    const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(k, k).triangularView<Eigen::Upper>();
+    fit.condition = window::condition_number(R);
+  } else {
+    fit.condition = std::numeric_limits<double>::infinity();
+  }
+  return fit;
+}
+
+std::vector<BlockFit> fit_windows(const WindowRows& rows, std::span<const std::size_t> starts,
+                                  std::size_t W, bool with_condition, bool incremental) {
+  const Eigen::Index k = rows.A.cols(), np = rows.prior.rows();
+  std::vector<BlockFit> fits(starts.size());
+  if (!incremental || !factor_holds(k, {})) {
+    Eigen::MatrixXd Ab;
+    Eigen::VectorXd bb;
+    for (std::size_t j = 0; j < starts.size(); ++j) {
+      const auto [r0, m] = rows_of_window(rows.offset, starts[j], W);
+      if (np == 0) {
+        fits[j] = fit_block(rows.A.middleRows(r0, m), rows.b.segment(r0, m), with_condition);
+        continue;
+      }
+      Ab.resize(m + np, k);
+      Ab << rows.A.middleRows(r0, m), rows.prior;
+      bb.resize(m + np);
+      bb << rows.b.segment(r0, m), Eigen::VectorXd::Zero(np);
+      fits[j] = fit_block(Ab, bb, with_condition);
+    }
+    return fits;
+  }
+  window::RowFactor prior_rows(k), with_prior(k);
+  if (np > 0) prior_rows.add_rows(rows.prior, Eigen::VectorXd::Zero(np), {});
+  slide_to_starts(rows, {}, starts, W, [&](std::size_t j, const window::RowFactor& factor) {
+    // fit_block's cases, which the factor's fit does not have.
+    if (factor.rows() == 0 && np == 0) {
+      fits[j].x = Eigen::VectorXd::Zero(k);
+      fits[j].condition = std::numeric_limits<double>::infinity();
+      return;
+    }
+    const window::RowFactor* whole = &factor;
+    if (np > 0) {
+      with_prior = factor;
+      with_prior.merge(prior_rows);
+      whole = &with_prior;
+    }
+    const window::WindowFit w = window::fit_window(*whole, window::kRankThreshold, with_condition);
+    fits[j].x = w.x;
+    fits[j].chi2 = w.chi2;
+    fits[j].rank = w.rank;
+    if (with_condition) fits[j].condition = k == 0 ? 1.0 : w.condition;
+  });
+  return fits;
+}
+
+std::vector<double> window_r2(const WindowRows& rows, std::span<const int> row_kind,
+                              std::span<const std::size_t> starts, std::size_t W,
+                              std::span<const Eigen::VectorXd> x, bool incremental) {
+  std::vector<double> r2(starts.size(), kNaN);
+  if (!incremental || !factor_holds(rows.A.cols(), row_kind)) {
+    for (std::size_t j = 0; j < starts.size(); ++j) {
+      if (x[j].size() == 0) continue;
+      const auto [r0, m] = rows_of_window(rows.offset, starts[j], W);
+      r2[j] = centred_r2_of(rows.b.segment(r0, m),
+                            rows.b.segment(r0, m) - rows.A.middleRows(r0, m) * x[j], row_kind, r0);
+    }
+    return r2;
+  }
+  slide_to_starts(rows, row_kind, starts, W, [&](std::size_t j, const window::RowFactor& factor) {
+    if (x[j].size() > 0) r2[j] = window::centred_r2(factor, x[j]);
+  });
+  return r2;
+}
+
+}  // namespace contactid::scoring
