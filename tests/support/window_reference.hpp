@@ -1,7 +1,9 @@
 // The from-scratch reference of one moving window, for the incremental
 // window's test and benchmark: the same fit as the segmentation's per-window
-// fit_block and centred_r2_of (core/src/segment/state_scores.cpp, where they
-// are private), written out again on the window's own rows.
+// reference path, scoring::fit_block and centred_r2_of
+// (core/src/segment/window_fits.cpp, internal to the core), written out
+// again on the window's own rows, with Eigen's SVD for the condition number:
+// an oracle kept apart from the code it checks, not a copy to fold.
 #pragma once
 
 #include <Eigen/Core>
