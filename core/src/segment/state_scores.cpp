@@ -1,7 +1,6 @@
 #include "contactid/segment/state_scores.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,7 +9,6 @@
 #include "chi2_acceptance.hpp"
 #include "contactid/segment/state_rows.hpp"
 #include "contactid/solve/solve.hpp"
-#include "contactid/window/small_svd.hpp"
 #include "window_fits.hpp"
 
 namespace contactid {
