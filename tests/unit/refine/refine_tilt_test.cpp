@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "build_budget.hpp"
 #include "contactid/estimate/task_options.hpp"
 #include "contactid/refine/tilt_search.hpp"
 #include "refine_support.hpp"
@@ -203,7 +204,10 @@ TEST(RefineTilt, WithBothTiltsFreeTheInstrumentsLeaveLengthAndHeightUnshifted) {
   // within 3 / sqrt(seeds) of zero, and it moved from the least squares in
   // the direction of that shift by more than 3 of the paired difference's
   // own std of the mean (measured: L -0.30 +- 0.02, h +0.31 +- 0.02).
-  constexpr int kSeeds = 40;
+  // The sanitizer pass runs three seeds, for the code paths and the
+  // per-run bars (40 took it past 20 minutes); the bars over the seeds are
+  // the release pass's.
+  const int kSeeds = test::for_this_build(40, 3);
   const std::vector<std::string> names = tilted_parameters();
   std::map<std::string, double> mean_iv, mean_ls;
   std::vector<double> moved_length, moved_height;  // least squares minus instrumented
@@ -235,6 +239,7 @@ TEST(RefineTilt, WithBothTiltsFreeTheInstrumentsLeaveLengthAndHeightUnshifted) {
     moved_height.push_back(z_ls["surface_height"] - z_iv["surface_height"]);
   }
   EXPECT_EQ(instrumented, kSeeds);
+  if (test::kSanitizedBuild) return;
   for (const std::string& name : names)
     std::printf("%-20s mean error / std: instrumented %+.2f, least squares %+.2f\n", name.c_str(),
                 mean_iv[name], mean_ls[name]);
