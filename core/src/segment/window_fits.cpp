@@ -145,7 +145,7 @@ std::vector<BlockFit> fit_windows(const WindowRows& rows, std::span<const std::s
     fits[j].x = w.x;
     fits[j].chi2 = w.chi2;
     fits[j].rank = w.rank;
-    if (with_condition) fits[j].condition = k == 0 ? 1.0 : w.condition;
+    if (with_condition) fits[j].condition = w.condition;  // 1 when k is 0, as fit_block
   });
   return fits;
 }
