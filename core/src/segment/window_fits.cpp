@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "contactid/window/sliding_window.hpp"
 #include "contactid/window/small_svd.hpp"
 #include "contactid/window/window_fit.hpp"
 
@@ -47,24 +46,6 @@ bool factor_holds(Eigen::Index columns, std::span<const int> row_kind) {
   if (columns > window::kMaxUnknowns) return false;
   return std::all_of(row_kind.begin(), row_kind.end(),
                      [](int kind) { return kind >= 0 && kind < window::kMaxRowKinds; });
-}
-
-// Slides a window of W samples over the rows and calls visit(j, factor) for
-// the window that starts at starts[j].
-template <class Visit>
-void slide_to_starts(const WindowRows& rows, std::span<const int> row_kind,
-                     std::span<const std::size_t> starts, std::size_t W, Visit&& visit) {
-  const bool kinds = !row_kind.empty();
-  window::SlidingWindowQR queue(rows.A.cols(), W, kinds);
-  const std::size_t n = rows.offset.size() - 1;
-  std::size_t next = 0;
-  for (std::size_t i = 0; i < n && next < starts.size(); ++i) {
-    const Eigen::Index r0 = rows.offset[i], m = rows.offset[i + 1] - r0;
-    queue.push(rows.A.middleRows(r0, m), rows.b.segment(r0, m),
-               kinds ? row_kind.subspan(static_cast<std::size_t>(r0), static_cast<std::size_t>(m))
-                     : std::span<const int>());
-    if (i + 1 >= W && i + 1 - W == starts[next]) visit(next++, queue.current());
-  }
 }
 
 }  // namespace
@@ -128,11 +109,13 @@ std::vector<BlockFit> fit_windows(const WindowRows& rows, std::span<const std::s
   }
   window::RowFactor prior_rows(k), with_prior(k);
   if (np > 0) prior_rows.add_rows(rows.prior, Eigen::VectorXd::Zero(np), {});
-  slide_to_starts(rows, {}, starts, W, [&](std::size_t j, const window::RowFactor& factor) {
+  std::size_t next = 0;  // the windows come in the order of starts
+  auto fit_one = [&](std::size_t, const window::RowFactor& factor) {
+    BlockFit& fit = fits[next++];
     // fit_block's cases, which the factor's fit does not have.
     if (factor.rows() == 0 && np == 0) {
-      fits[j].x = Eigen::VectorXd::Zero(k);
-      fits[j].condition = std::numeric_limits<double>::infinity();
+      fit.x = Eigen::VectorXd::Zero(k);
+      fit.condition = std::numeric_limits<double>::infinity();
       return;
     }
     const window::RowFactor* whole = &factor;
@@ -142,11 +125,12 @@ std::vector<BlockFit> fit_windows(const WindowRows& rows, std::span<const std::s
       whole = &with_prior;
     }
     const window::WindowFit w = window::fit_window(*whole, window::kRankThreshold, with_condition);
-    fits[j].x = w.x;
-    fits[j].chi2 = w.chi2;
-    fits[j].rank = w.rank;
-    if (with_condition) fits[j].condition = w.condition;  // 1 when k is 0, as fit_block
-  });
+    fit.x = w.x;
+    fit.chi2 = w.chi2;
+    fit.rank = w.rank;
+    if (with_condition) fit.condition = w.condition;  // 1 when k is 0, as fit_block
+  };
+  window::slide_windows(rows.A, rows.b, {}, rows.offset, W, starts, fit_one);
   return fits;
 }
 
@@ -163,9 +147,12 @@ std::vector<double> window_r2(const WindowRows& rows, std::span<const int> row_k
     }
     return r2;
   }
-  slide_to_starts(rows, row_kind, starts, W, [&](std::size_t j, const window::RowFactor& factor) {
+  std::size_t next = 0;
+  auto r2_of = [&](std::size_t, const window::RowFactor& factor) {
+    const std::size_t j = next++;
     if (x[j].size() > 0) r2[j] = window::centred_r2(factor, x[j]);
-  });
+  };
+  window::slide_windows(rows.A, rows.b, row_kind, rows.offset, W, starts, r2_of);
   return r2;
 }
 

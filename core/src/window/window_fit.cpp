@@ -16,34 +16,45 @@ namespace {
 using SmallMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
 
-void check_layout(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
-                  std::span<const Eigen::Index> offset, std::size_t window) {
+}  // namespace
+
+void slide_windows(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                   const Eigen::Ref<const Eigen::VectorXd>& b, std::span<const int> row_kind,
+                   std::span<const Eigen::Index> offset, std::size_t window,
+                   std::optional<std::span<const std::size_t>> starts,
+                   const std::function<void(std::size_t start, const RowFactor&)>& visit) {
   if (offset.empty() || A.rows() != b.size() || offset.back() != A.rows())
     throw std::invalid_argument("moving window: offsets do not match the rows");
-  if (window == 0 || window > offset.size() - 1)
+  if (starts && starts->empty()) return;  // e.g. a run shorter than the window
+  const std::size_t n = offset.size() - 1;
+  if (window == 0 || window > n)
     throw std::invalid_argument("moving window: window must be in [1, samples]");
-}
-
-// Runs the window over the run and calls visit(start, factor) for every full window.
-template <class Visit>
-void slide(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, std::span<const int> row_kind,
-           std::span<const Eigen::Index> offset, std::size_t window, Visit&& visit) {
-  check_layout(A, b, offset, window);
   const bool kinds = !row_kind.empty();
   if (kinds && row_kind.size() != static_cast<std::size_t>(A.rows()))
     throw std::invalid_argument("moving window: one row kind per row needed");
+  if (starts &&
+      (starts->back() > n - window ||
+       std::adjacent_find(starts->begin(), starts->end(), std::greater_equal<>()) != starts->end()))
+    throw std::invalid_argument(
+        "moving window: starts must ascend strictly and end at the last full window or before");
   SlidingWindowQR queue(A.cols(), window, kinds);
-  const std::size_t n = offset.size() - 1;
+  std::size_t next = 0;  // into *starts
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Index r0 = offset[i], m = offset[i + 1] - offset[i];
+    if (starts && next == starts->size()) return;
+    const Eigen::Index r0 = offset[i], m = offset[i + 1] - r0;
     queue.push(A.middleRows(r0, m), b.segment(r0, m),
                kinds ? row_kind.subspan(static_cast<std::size_t>(r0), static_cast<std::size_t>(m))
                      : std::span<const int>());
-    if (i + 1 >= window) visit(i + 1 - window, queue.current());
+    if (i + 1 < window) continue;
+    const std::size_t start = i + 1 - window;
+    if (!starts) {
+      visit(start, queue.current());
+    } else if (start == (*starts)[next]) {
+      visit(start, queue.current());
+      ++next;
+    }
   }
 }
-
-}  // namespace
 
 WindowFit fit_window(const RowFactor& factor, double rank_threshold, bool with_condition) {
   WindowFit fit;
@@ -122,7 +133,7 @@ std::vector<WindowFit> moving_window_fits(const Eigen::MatrixXd& A, const Eigen:
   std::vector<WindowFit> fits;
   fits.reserve(offset.size() > window ? offset.size() - window : 0);
   RowFactor with_prior(A.cols());
-  slide(A, b, {}, offset, window, [&](std::size_t, const RowFactor& factor) {
+  slide_windows(A, b, {}, offset, window, std::nullopt, [&](std::size_t, const RowFactor& factor) {
     if (prior_rows.rows() == 0) {
       fits.push_back(fit_window(factor));
       return;
@@ -142,11 +153,12 @@ std::vector<double> moving_window_r2(const Eigen::MatrixXd& A, const Eigen::Vect
     throw std::invalid_argument("moving_window_r2: one row kind per row needed");
   std::vector<double> r2;
   r2.reserve(x.size());
-  slide(A, b, row_kind, offset, window, [&](std::size_t start, const RowFactor& factor) {
-    if (start >= x.size())
-      throw std::invalid_argument("moving_window_r2: one estimate per window needed");
-    r2.push_back(centred_r2(factor, x[start]));
-  });
+  slide_windows(A, b, row_kind, offset, window, std::nullopt,
+                [&](std::size_t start, const RowFactor& factor) {
+                  if (start >= x.size())
+                    throw std::invalid_argument("moving_window_r2: one estimate per window needed");
+                  r2.push_back(centred_r2(factor, x[start]));
+                });
   return r2;
 }
 

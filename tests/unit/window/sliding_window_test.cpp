@@ -381,5 +381,42 @@ TEST(MovingWindowFits, EveryWindowOfARunWithPriorRowsMatchesTheScratchFit) {
   }
 }
 
+TEST(SlideWindows, ChosenStartsGetTheFactorsOfTheFullSlideAndNothingElse) {
+  const auto poses = test::simulated_log(9, 1);
+  const StateRows rows = state_rows(test::c2_tangent(), poses);
+  const std::size_t W = 30, n = rows.samples();
+  std::vector<Eigen::MatrixXd> every;
+  window::slide_windows(rows.A, rows.b, rows.row_kind, rows.offset, W, std::nullopt,
+                        [&](std::size_t start, const RowFactor& factor) {
+                          ASSERT_EQ(start, every.size());
+                          every.push_back(factor.triangle());
+                        });
+  ASSERT_EQ(every.size(), n - W + 1);
+  const std::vector<std::size_t> starts = {0, 7, 8, 50, n - W};
+  std::vector<std::size_t> seen;
+  window::slide_windows(rows.A, rows.b, rows.row_kind, rows.offset, W, starts,
+                        [&](std::size_t start, const RowFactor& factor) {
+                          // The same pushes in the same order: the same bits.
+                          EXPECT_TRUE(factor.triangle() == every[start]) << start;
+                          seen.push_back(start);
+                        });
+  EXPECT_EQ(seen, starts);
+  std::size_t visits = 0;
+  auto count = [&](std::size_t, const RowFactor&) { ++visits; };
+  window::slide_windows(rows.A, rows.b, rows.row_kind, rows.offset, W,
+                        std::span<const std::size_t>(), count);
+  window::slide_windows(rows.A, rows.b, {}, rows.offset, n + 1, std::span<const std::size_t>(),
+                        count);  // nothing asked: no window needed
+  EXPECT_EQ(visits, 0u);
+  for (const std::vector<std::size_t>& bad :
+       {std::vector<std::size_t>{n - W + 1}, {5, 5}, {9, 4}}) {
+    EXPECT_THROW(window::slide_windows(rows.A, rows.b, {}, rows.offset, W, bad, count),
+                 std::invalid_argument);
+  }
+  EXPECT_THROW(window::slide_windows(rows.A, rows.b, {}, rows.offset, n + 1, std::nullopt, count),
+               std::invalid_argument);
+  EXPECT_EQ(visits, 0u);
+}
+
 }  // namespace
 }  // namespace contactid

@@ -23,6 +23,8 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -53,6 +55,17 @@ double residual_sum_of_squares(const RowFactor& factor, const Eigen::Ref<const E
 
 /// R^2 of x over the factor's rows, centred per row kind (NaN when SST is 0).
 double centred_r2(const RowFactor& factor, const Eigen::Ref<const Eigen::VectorXd>& x);
+
+/// Runs a SlidingWindowQR of `window` samples over a run of rows (sample i's
+/// are [offset[i], offset[i+1]) of A and b; row_kind, if not empty, one per
+/// row) and calls visit(start, factor) for every full window, or, when
+/// `starts` is given (ascending), for those only, stopping after the last.
+/// Throws std::invalid_argument when the layout does not match.
+void slide_windows(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                   const Eigen::Ref<const Eigen::VectorXd>& b, std::span<const int> row_kind,
+                   std::span<const Eigen::Index> offset, std::size_t window,
+                   std::optional<std::span<const std::size_t>> starts,
+                   const std::function<void(std::size_t start, const RowFactor&)>& visit);
 
 /// Fits of every window of `window` samples (window <= samples). `prior` rows
 /// [A_p b_p], if given (columns as A's, one more for b_p), belong to every
