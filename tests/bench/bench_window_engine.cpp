@@ -89,7 +89,10 @@ void BM_EngineFactorUpdateOnly(benchmark::State& st) {
 }
 BENCHMARK(BM_EngineFactorUpdateOnly)->Unit(benchmark::kMillisecond);
 
-// The baseline: every window solved from its own rows, as state_scores.cpp does.
+// The baseline: every window solved from its own rows by the core's
+// from-scratch fit (window::fit_rows, the segmentation's path when the moving
+// window is off, with the same condition-number SVD as the engine), and R^2
+// from the residual, as that path computes it.
 void BM_EngineFromScratch(benchmark::State& st) {
   const auto& all = network_rows();
   for (auto _ : st) {
@@ -98,7 +101,7 @@ void BM_EngineFromScratch(benchmark::State& st) {
         const Eigen::Index r0 = r.offset[j], m = r.offset[j + kWindow] - r0;
         const auto A = r.A.middleRows(r0, m);
         const auto b = r.b.segment(r0, m);
-        const test::ScratchFit fit = test::scratch_fit(A, b);
+        const window::RowsFit fit = window::fit_rows(A, b);
         const double r2 = test::scratch_centred_r2(b, b - A * fit.x, kinds_of(r, r0, m));
         benchmark::DoNotOptimize(fit);
         benchmark::DoNotOptimize(r2);

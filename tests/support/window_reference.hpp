@@ -1,9 +1,10 @@
 // The from-scratch reference of one moving window, for the incremental
 // window's test and benchmark: the same fit as the segmentation's per-window
-// reference path, scoring::fit_block and centred_r2_of
-// (core/src/segment/window_fits.cpp, internal to the core), written out
-// again on the window's own rows, with Eigen's SVD for the condition number:
-// an oracle kept apart from the code it checks, not a copy to fold.
+// reference path, window::fit_rows (core/src/window/window_fit.cpp) and
+// centred_r2_of (core/src/segment/window_fits.cpp), written out again on the
+// window's own rows, with Eigen's SVD for the condition number: an oracle
+// kept apart from the code it checks, not a copy to fold. The benchmarks'
+// from-scratch baseline times window::fit_rows, not this.
 #pragma once
 
 #include <Eigen/Core>

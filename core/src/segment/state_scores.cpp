@@ -215,7 +215,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   std::vector<Eigen::VectorXd> reference(starts.size());
   {
     const scoring::WindowRows unweighted{A_ext.leftCols(free_count), b, rows.offset, no_prior};
-    std::vector<scoring::BlockFit> fits = scoring::fit_windows(unweighted, fitted, W, false, false);
+    std::vector<window::RowsFit> fits = scoring::fit_windows(unweighted, fitted, W, false, false);
     for (std::size_t k = 0; k < fits.size(); ++k) reference[k] = std::move(fits[k].x);
   }
 
@@ -275,7 +275,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   }
 
   const bool diagnostics = settings.window_diagnostics;
-  const std::vector<scoring::BlockFit> fits = scoring::fit_windows(
+  const std::vector<window::RowsFit> fits = scoring::fit_windows(
       {Aw, bw, rows.offset, prior}, fitted, W, diagnostics, settings.incremental_windows);
   std::vector<double> per_dof(starts.size(), std::numeric_limits<double>::infinity());
   std::vector<double> inflation(starts.size(), 1.0);

@@ -1,10 +1,8 @@
 #include "window_fits.hpp"
 
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 
-#include "contactid/window/small_svd.hpp"
 #include "contactid/window/window_fit.hpp"
 
 namespace contactid::scoring {
@@ -50,60 +48,25 @@ bool factor_holds(Eigen::Index columns, std::span<const int> row_kind) {
 
 }  // namespace
 
-BlockFit fit_block(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                   const Eigen::Ref<const Eigen::VectorXd>& b, bool with_condition) {
-  BlockFit fit;
-  const Eigen::Index k = A.cols();
-  if (A.rows() == 0) {
-    // A window of excluded samples only (outliers): nothing determined.
-    fit.x = Eigen::VectorXd::Zero(k);
-    fit.condition = std::numeric_limits<double>::infinity();
-    return fit;
-  }
-  if (k == 0) {
-    fit.chi2 = b.squaredNorm();
-    fit.condition = 1.0;
-    return fit;
-  }
-  Eigen::VectorXd scale = A.colwise().norm().transpose();
-  for (Eigen::Index j = 0; j < k; ++j)
-    if (!(scale(j) > 0.0)) scale(j) = 1.0;
-  const Eigen::MatrixXd As = A * scale.cwiseInverse().asDiagonal();
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(As.rows(), k);
-  qr.setThreshold(window::kRankThreshold);
-  qr.compute(As);
-  fit.rank = qr.rank();
-  fit.x = qr.solve(b).cwiseQuotient(scale);
-  fit.chi2 = (b - A * fit.x).squaredNorm();
-  if (!with_condition) return fit;
-  // Fewer rows than unknowns: s_min is 0.
-  if (As.rows() >= k) {
-    const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(k, k).triangularView<Eigen::Upper>();
-    fit.condition = window::condition_number(R);
-  } else {
-    fit.condition = std::numeric_limits<double>::infinity();
-  }
-  return fit;
-}
-
-std::vector<BlockFit> fit_windows(const WindowRows& rows, std::span<const std::size_t> starts,
-                                  std::size_t W, bool with_condition, bool incremental) {
+std::vector<window::RowsFit> fit_windows(const WindowRows& rows,
+                                         std::span<const std::size_t> starts, std::size_t W,
+                                         bool with_condition, bool incremental) {
   const Eigen::Index k = rows.A.cols(), np = rows.prior.rows();
-  std::vector<BlockFit> fits(starts.size());
+  std::vector<window::RowsFit> fits(starts.size());
   if (!incremental || !factor_holds(k, {})) {
     Eigen::MatrixXd Ab;
     Eigen::VectorXd bb;
     for (std::size_t j = 0; j < starts.size(); ++j) {
       const auto [r0, m] = rows_of_window(rows.offset, starts[j], W);
       if (np == 0) {
-        fits[j] = fit_block(rows.A.middleRows(r0, m), rows.b.segment(r0, m), with_condition);
+        fits[j] = window::fit_rows(rows.A.middleRows(r0, m), rows.b.segment(r0, m), with_condition);
         continue;
       }
       Ab.resize(m + np, k);
       Ab << rows.A.middleRows(r0, m), rows.prior;
       bb.resize(m + np);
       bb << rows.b.segment(r0, m), Eigen::VectorXd::Zero(np);
-      fits[j] = fit_block(Ab, bb, with_condition);
+      fits[j] = window::fit_rows(Ab, bb, with_condition);
     }
     return fits;
   }
@@ -111,8 +74,8 @@ std::vector<BlockFit> fit_windows(const WindowRows& rows, std::span<const std::s
   if (np > 0) prior_rows.add_rows(rows.prior, Eigen::VectorXd::Zero(np), {});
   std::size_t next = 0;  // the windows come in the order of starts
   auto fit_one = [&](std::size_t, const window::RowFactor& factor) {
-    BlockFit& fit = fits[next++];
-    // fit_block's cases, which the factor's fit does not have.
+    window::RowsFit& fit = fits[next++];
+    // fit_rows' cases, which the factor's fit does not have.
     if (factor.rows() == 0 && np == 0) {
       fit.x = Eigen::VectorXd::Zero(k);
       fit.condition = std::numeric_limits<double>::infinity();
@@ -128,7 +91,7 @@ std::vector<BlockFit> fit_windows(const WindowRows& rows, std::span<const std::s
     fit.x = w.x;
     fit.chi2 = w.chi2;
     fit.rank = w.rank;
-    if (with_condition) fit.condition = w.condition;  // 1 when k is 0, as fit_block
+    if (with_condition) fit.condition = w.condition;  // 1 when k is 0, as fit_rows
   };
   window::slide_windows(rows.A, rows.b, {}, rows.offset, W, starts, fit_one);
   return fits;

@@ -13,24 +13,12 @@
 
 #include <Eigen/Core>
 #include <cstddef>
-#include <limits>
 #include <span>
 #include <vector>
 
+#include "contactid/window/window_fit.hpp"
+
 namespace contactid::scoring {
-
-struct BlockFit {
-  Eigen::VectorXd x;
-  double chi2 = std::numeric_limits<double>::quiet_NaN();
-  Eigen::Index rank = 0;
-  /// Column-scaled; NaN when not asked for.
-  double condition = std::numeric_limits<double>::quiet_NaN();
-};
-
-/// Least squares of b ~ A x on column-scaled A with rank detection, from the
-/// rows themselves.
-BlockFit fit_block(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                   const Eigen::Ref<const Eigen::VectorXd>& b, bool with_condition = true);
 
 /// The windows' rows: sample i's are rows [offset[i], offset[i + 1]) of A and
 /// b; `prior` rows (b = 0, A's columns), when not empty, belong to every
@@ -45,8 +33,9 @@ struct WindowRows {
 /// Fits of the windows of W samples that start at `starts` (ascending, each
 /// at most samples - W); `incremental` picks the moving window where a
 /// bounded factor holds the columns.
-std::vector<BlockFit> fit_windows(const WindowRows& rows, std::span<const std::size_t> starts,
-                                  std::size_t W, bool with_condition, bool incremental);
+std::vector<window::RowsFit> fit_windows(const WindowRows& rows,
+                                         std::span<const std::size_t> starts, std::size_t W,
+                                         bool with_condition, bool incremental);
 
 /// R^2 of window starts[j] at x[j] (NaN where x[j] is empty or SST is 0),
 /// centred per row kind: the rows without their prior.

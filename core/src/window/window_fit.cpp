@@ -56,6 +56,43 @@ void slide_windows(const Eigen::Ref<const Eigen::MatrixXd>& A,
   }
 }
 
+RowsFit fit_rows(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                 const Eigen::Ref<const Eigen::VectorXd>& b, bool with_condition,
+                 double rank_threshold) {
+  RowsFit fit;
+  const Eigen::Index k = A.cols();
+  if (A.rows() == 0) {
+    // A window of excluded samples only (outliers): nothing determined.
+    fit.x = Eigen::VectorXd::Zero(k);
+    fit.condition = std::numeric_limits<double>::infinity();
+    return fit;
+  }
+  if (k == 0) {
+    fit.chi2 = b.squaredNorm();
+    fit.condition = 1.0;
+    return fit;
+  }
+  Eigen::VectorXd scale = A.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < k; ++j)
+    if (!(scale(j) > 0.0)) scale(j) = 1.0;
+  const Eigen::MatrixXd As = A * scale.cwiseInverse().asDiagonal();
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(As.rows(), k);
+  qr.setThreshold(rank_threshold);
+  qr.compute(As);
+  fit.rank = qr.rank();
+  fit.x = qr.solve(b).cwiseQuotient(scale);
+  fit.chi2 = (b - A * fit.x).squaredNorm();
+  if (!with_condition) return fit;
+  // Fewer rows than unknowns: s_min is 0.
+  if (As.rows() >= k) {
+    const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(k, k).triangularView<Eigen::Upper>();
+    fit.condition = condition_number(R);
+  } else {
+    fit.condition = std::numeric_limits<double>::infinity();
+  }
+  return fit;
+}
+
 WindowFit fit_window(const RowFactor& factor, double rank_threshold, bool with_condition) {
   WindowFit fit;
   const Eigen::Index k = factor.unknowns();

@@ -381,6 +381,39 @@ TEST(MovingWindowFits, EveryWindowOfARunWithPriorRowsMatchesTheScratchFit) {
   }
 }
 
+TEST(FitRows, IsTheOracleFitOnEveryWindowOfTheNetwork) {
+  // The core's from-scratch fit (one-sided Jacobi for the condition number)
+  // against the oracle (Eigen's SVD) on every window of each state's rows,
+  // c1's conditioned up to ~1e7 among them.
+  const auto poses = test::simulated_log(9, 1);
+  const std::size_t W = 30;
+  std::size_t compared = 0;
+  for (const auto make :
+       {test::c1_tangent, test::c2_tangent, test::c3_tangent, test::c23_tangent}) {
+    const StateRows rows = state_rows(make(), poses);
+    for (std::size_t j = 0; j + W <= rows.samples(); ++j) {
+      const Eigen::Index r0 = rows.offset[j], m = rows.offset[j + W] - r0;
+      const auto A = rows.A.middleRows(r0, m);
+      const auto b = rows.b.segment(r0, m);
+      const window::RowsFit fit = window::fit_rows(A, b);
+      const test::ScratchFit ref = test::scratch_fit(A, b);
+      ASSERT_EQ(fit.rank, ref.rank) << j;
+      // The same pivoted QR: the same estimate; only the SVDs differ.
+      ASSERT_TRUE(fit.x == ref.x) << j;
+      EXPECT_LT(relative(fit.chi2, ref.chi2), kTolerance) << j;
+      EXPECT_LT(relative(fit.condition, ref.condition), kTolerance) << j;
+      const window::RowsFit quick = window::fit_rows(A, b, false);
+      EXPECT_TRUE(quick.x == fit.x && quick.chi2 == fit.chi2 && std::isnan(quick.condition)) << j;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1000u);
+  const window::RowsFit empty = window::fit_rows(Eigen::MatrixXd(0, 3), Eigen::VectorXd(0));
+  EXPECT_TRUE(empty.x == Eigen::VectorXd::Zero(3));
+  EXPECT_EQ(empty.rank, 0);
+  EXPECT_TRUE(std::isinf(empty.condition));
+}
+
 TEST(SlideWindows, ChosenStartsGetTheFactorsOfTheFullSlideAndNothingElse) {
   const auto poses = test::simulated_log(9, 1);
   const StateRows rows = state_rows(test::c2_tangent(), poses);

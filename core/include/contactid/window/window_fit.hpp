@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -49,6 +50,21 @@ struct WindowFit {
 /// the estimate is wanted).
 WindowFit fit_window(const RowFactor& factor, double rank_threshold = kRankThreshold,
                      bool with_condition = true);
+
+/// The same fit from the rows themselves (the from-scratch path: a
+/// column-scaled pivoted QR of the window's own rows). Unlike a factor's fit
+/// it also takes a window without rows (x = 0, nothing determined, condition
+/// infinite).
+struct RowsFit {
+  Eigen::VectorXd x;
+  double chi2 = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Index rank = 0;
+  /// NaN when not asked for.
+  double condition = std::numeric_limits<double>::quiet_NaN();
+};
+RowsFit fit_rows(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                 const Eigen::Ref<const Eigen::VectorXd>& b, bool with_condition = true,
+                 double rank_threshold = kRankThreshold);
 
 /// |b - A x|^2 over the factor's rows.
 double residual_sum_of_squares(const RowFactor& factor, const Eigen::Ref<const Eigen::VectorXd>& x);
