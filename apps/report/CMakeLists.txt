@@ -1,6 +1,6 @@
 # contactid-report is a Python program (Debian's python3-matplotlib draws the
 # figures), so there is nothing to compile: the launcher goes to bin/ and its
-# package to share/contactid/report/, in the build tree and in an install
+# package to share/contactid/report/contactid_report/, in the build tree and in an install
 # alike, which is where the launcher looks for it. contactid-estimate --report
 # runs the contactid-report found beside itself.
 set(CONTACTID_REPORT_MODULES

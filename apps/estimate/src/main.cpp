@@ -333,8 +333,8 @@ int main(int argc, char** argv) {
       "       joint logs: add --robot ROBOT.urdf --base LINK --tool LINK, --input JOINTS.csv\n"
       "       streaming:  --stream --task TASK.yaml [--prior RESULT.json] [--every N] < POSES.csv\n"
       "Exit codes: 0 ok, 2 usage, 3 bad input data, 4 bad task config, 5 not identifiable,\n"
-      "            6 plugin error, 7 mode not available, 8 report failed (after the outputs\n"
-      "            are written), 1 internal error.\nOptions");
+      "            6 plugin error, 8 report failed (after the outputs are written),\n"
+      "            1 internal error (7 is reserved; this version does not use it).\nOptions");
   desc.add_options()("help,h", "print this help and exit")("version", "print the version and exit")(
       "task", po::value(&opt.task), "task network (YAML)")(
       "input", po::value(&opt.inputs)->composing(),

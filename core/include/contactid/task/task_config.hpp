@@ -131,7 +131,7 @@ struct SegmentationSettings {
   /// with the most support, summed over at most this many windows' worth of
   /// samples (in stretches spread evenly over the inputs); 0: the whole log.
   /// Each proposal is scored on its own, so over a long log this scoring
-  /// was most of the run (docs/segmentation.md, "The start").
+  /// was most of the run (docs/performance.md, "The 10-minute log": "The start").
   std::size_t proposal_support_windows = 200;
 };
 

@@ -11,7 +11,10 @@ enum ExitCode : int {
   kConfigError = 4,      ///< bad task configuration
   kNotIdentifiable = 5,  ///< the data determine none of the requested parameters
   kPluginError = 6,      ///< a plugin could not be found, loaded or used
-  kNotImplemented = 7,   ///< a mode this version does not provide
+  /// Reserved for a mode a version does not provide; this one exits with 4
+  /// for a combination the task config asks for that is not built (its
+  /// message says which), so nothing returns 7 now.
+  kNotImplemented = 7,
 };
 
 }  // namespace contactid::app
