@@ -74,13 +74,17 @@ struct TrueConditions {
   std::vector<double> p1, p2, p3;
 };
 
-void conditions_over(const sim::SimResult& sim, const std::string& label, Residuals& worst,
-                     Residuals& lowest) {
+// The worst and lowest residuals over the phase's exact poses; the number of
+// poses checked, so that a phase that is not there cannot pass.
+std::size_t conditions_over(const sim::SimResult& sim, const std::string& label, Residuals& worst,
+                            Residuals& lowest) {
   const TrueConditions conditions(sim);
+  std::size_t checked = 0;
   for (const auto& segment : phase_poses(sim.exact, sim, label))
     for (const PoseMatrix& pose : segment) {
       Residuals r;
-      ASSERT_TRUE(conditions.at(pose, r));
+      EXPECT_TRUE(conditions.at(pose, r)) << label << " at t = " << pose.t;
+      ++checked;
       worst.c1 = std::max(worst.c1, std::abs(r.c1));
       worst.c2 = std::max(worst.c2, std::abs(r.c2));
       worst.c3 = std::max(worst.c3, std::abs(r.c3));
@@ -88,6 +92,7 @@ void conditions_over(const sim::SimResult& sim, const std::string& label, Residu
       lowest.c2 = std::min(lowest.c2, r.c2);
       lowest.c3 = std::min(lowest.c3, r.c3);
     }
+  return checked;
 }
 
 sim::SimConfig tangent_config() {
@@ -101,14 +106,14 @@ sim::SimConfig tangent_config() {
 TEST(ExactCondition, EveryContactHoldsOnTheSimulatorsExactPoses) {
   const sim::SimResult sim = sim::simulate(tangent_config());
   Residuals worst, lowest;
-  conditions_over(sim, "c1", worst, lowest);
+  EXPECT_GT(conditions_over(sim, "c1", worst, lowest), 50u);
   EXPECT_LT(worst.c1, 1e-12);
   worst = lowest = {};
-  conditions_over(sim, "c2", worst, lowest);
+  EXPECT_GT(conditions_over(sim, "c2", worst, lowest), 50u);
   EXPECT_LT(worst.c2, 1e-12);
   EXPECT_LT(lowest.c1, -1e-3);  // the tip goes below the surface, into the hole
   worst = lowest = {};
-  conditions_over(sim, "c23", worst, lowest);
+  EXPECT_GT(conditions_over(sim, "c23", worst, lowest), 50u);
   EXPECT_LT(worst.c2, 1e-12);
   EXPECT_LT(worst.c3, 1e-12);
 }
@@ -139,13 +144,13 @@ TEST(ExactCondition, TheUndersideModelCutsIntoTheRimUnderHeadingChanges) {
   // contact is then nearer the axis than r, which a physical peg cannot do.
   sim::SimConfig c;
   Residuals worst, lowest;
-  conditions_over(sim::simulate(c), "c2", worst, lowest);
+  EXPECT_GT(conditions_over(sim::simulate(c), "c2", worst, lowest), 50u);
   EXPECT_LT(lowest.c2, -1e-4);
   EXPECT_GT(lowest.c2, -3e-4);
   // Without heading changes the underside generator is the tangent one.
   c.c2_heading_amplitude = 0.0;
   worst = lowest = {};
-  conditions_over(sim::simulate(c), "c2", worst, lowest);
+  EXPECT_GT(conditions_over(sim::simulate(c), "c2", worst, lowest), 50u);
   EXPECT_LT(worst.c2, 1e-12);
 }
 

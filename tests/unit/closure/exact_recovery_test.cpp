@@ -90,6 +90,7 @@ TEST_P(SingleAxis, FixedPointVariantIsNotIdentifiable) {
   const Case& k = GetParam();
   StateModel st{"s", {bind("k", k.model, k.motion)}};
   const auto poses = exact_poses(st.contacts[0], k.values, single_axis_rotation, 200);
+  ASSERT_EQ(poses.size(), 200u);  // rank deficient for the motion, not for want of rows
   const SegmentPoses seg{poses, 0};
   const Solution s = solve_system(build_state_system(st, {&seg, 1}), {});
   EXPECT_FALSE(s.identifiable);

@@ -79,7 +79,15 @@ TEST(SimulatedExact, C23FixedPointVariantsAreNotIdentifiedByUprightingAlone) {
       state("c23", {{"c2", "c2_fixed", "pivot_on_edge"}, {"c3", "c3_fixed", "slide_along_axis"}}),
       "c23");
   EXPECT_FALSE(s.identifiable);
-  EXPECT_FALSE(s.unidentifiable.empty());
+  EXPECT_NE(s.reason.find("rank deficient"), std::string::npos) << s.reason;
+  ASSERT_FALSE(s.unidentifiable.empty());
+  // For want of rotation about other axes: the contact offsets on the peg.
+  bool names_offset = false;
+  for (const auto& d : s.unidentifiable)
+    for (const char* offset : {"c2.u", "c2.v", "c3.u", "c3.v"})
+      names_offset |= d.find(offset) != std::string::npos;
+  EXPECT_TRUE(names_offset) << s.unidentifiable.front();
+  EXPECT_EQ(s.x.size(), 0) << "no numbers for a rank-deficient problem";
 }
 
 TEST(SimulatedExact, ThreeInsertionsShareGlobalsAndKeepTheirOwnRimPoints) {

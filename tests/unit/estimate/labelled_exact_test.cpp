@@ -69,9 +69,31 @@ TEST(LabelledExact, LabelsThatAreNoStateAreNamedInTheNotes) {
 }
 
 TEST(LabelledExact, BestStdSourceIsRecorded) {
+  // Each parameter is its source state's estimate (of the pass it names),
+  // and no state's first pass determines it with a smaller std.
   const auto sim = sim::simulate(sim::SimConfig{});
   const auto r = estimate_labelled({sim.exact}, labelled_options());
-  for (const auto& [name, p] : r.parameters) EXPECT_FALSE(p.source.empty()) << name;
+  std::size_t from_states = 0;
+  for (const auto& [name, p] : r.parameters) {
+    ASSERT_FALSE(p.source.empty()) << name;
+    if (p.source.rfind("circle", 0) == 0) continue;  // the circle fit's
+    const auto source = std::find_if(r.states.begin(), r.states.end(),
+                                     [&](const StateEstimate& s) { return s.state == p.source; });
+    ASSERT_NE(source, r.states.end()) << name << " from " << p.source;
+    const Solution& pass = p.pass == 1 ? source->first_pass : source->solution;
+    const int j = pass.index_of(name);
+    ASSERT_GE(j, 0) << name << " from " << p.source;
+    EXPECT_EQ(pass.x(j), p.value) << name;
+    EXPECT_EQ(pass.std_of(static_cast<std::size_t>(j)), p.std) << name;
+    for (const StateEstimate& other : r.states) {
+      const int k = other.first_pass.index_of(name);
+      if (k < 0 || !other.first_pass.identifiable) continue;
+      EXPECT_LE(p.std, other.first_pass.std_of(static_cast<std::size_t>(k)))
+          << name << ": " << other.state << " determines it better than " << p.source;
+    }
+    ++from_states;
+  }
+  EXPECT_GE(from_states, 3u);  // r, L and h at least
 }
 
 }  // namespace

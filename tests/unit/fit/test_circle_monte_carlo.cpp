@@ -93,8 +93,13 @@ TEST(CircleFitMonteCarlo, WhitenedCovarianceMatchesEmpiricalScatter) {
     reported_sum += r.covariance;
   }
   const Eigen::Matrix3d reported = reported_sum / trials;
+  const Eigen::Matrix3d kcr = circle_kcr_bound(exact, truth, sigma);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(reported(k, k) / errors.mse()(k, k), 1.0, 0.30) << "parameter " << k;
+    // A given point std makes the covariance sigma^2 (J^T J)^-1, the bound
+    // itself up to the Jacobian's dependence on the noisy estimate; the
+    // scatter's variances have a sampling std of sqrt(2 / 500) = 6.3%.
+    EXPECT_NEAR(reported(k, k) / kcr(k, k), 1.0, 0.02) << "parameter " << k;
+    EXPECT_NEAR(reported(k, k) / errors.mse()(k, k), 1.0, 0.20) << "parameter " << k;
   }
 }
 

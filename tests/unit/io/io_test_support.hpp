@@ -21,7 +21,9 @@ inline void expect_input_error(const std::function<void()>& parse, const std::st
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), file) << e.what();
     EXPECT_EQ(e.line(), line) << e.what();
-    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    // The text a user reads names them too: "file:line: reason".
+    const std::string where = line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
+    EXPECT_EQ(std::string(e.what()).rfind(where, 0), 0u) << e.what();
     for (const auto& part : reason_parts) {
       EXPECT_NE(e.reason().find(part), std::string::npos)
           << "reason lacks \"" << part << "\": " << e.what();

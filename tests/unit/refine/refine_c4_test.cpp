@@ -92,6 +92,10 @@ TEST(RefineC4, TheInstrumentsRemoveTheLeastSquaresBiasOfThePegAndHoleRadius) {
       "instrumented mean %+.3f\n",
       static_cast<unsigned long long>(seeds), shift, instrumented);
   EXPECT_GT(shift, 0.15);
+  // And the instrumented answer itself unbiased: its mean z within 3 of its
+  // std over the seeds (r's and R_h's errors move together within a seed, so
+  // a seed counts once).
+  EXPECT_LT(std::abs(instrumented), 3.0 / std::sqrt(static_cast<double>(seeds)));
 }
 
 }  // namespace

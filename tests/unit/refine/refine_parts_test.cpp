@@ -159,7 +159,7 @@ TEST(CurvatureCovariance, CompletesTheRowsCovarianceNearUpright) {
   std::vector<ContactRows> scratch;
   std::mt19937_64 rng(7);
   std::normal_distribution<double> normal(0.0, 1.0);
-  int tested = 0;
+  int tested = 0, near_upright = 0;
   for (std::size_t i = segment.first; i <= segment.last; i += 5) {
     const PoseMatrix& pose = poses[i];
     const double tilt = std::acos(std::min(1.0, std::abs(pose.R()(2, 2)))) / sim::kDeg;
@@ -193,10 +193,12 @@ TEST(CurvatureCovariance, CompletesTheRowsCovarianceNearUpright) {
     EXPECT_NEAR(q_both / per_row, 1.0, 0.08);
     if (tilt < 3.0) {
       EXPECT_GT(q_first / per_row, 1.8);
+      ++near_upright;
     }
     ++tested;
   }
   EXPECT_GE(tested, 5);
+  EXPECT_GE(near_upright, 2);  // where the first order alone falls short
 }
 
 }  // namespace

@@ -32,11 +32,17 @@ TEST(Decoder, FollowsClearEvidence) {
 }
 
 TEST(Decoder, ShortBlipCostsMoreThanItExplains) {
-  // One sample favouring b by 1.5 inside a run of a: two changes at 1 each
-  // (a -> b -> a is not even allowed), so the decoder stays in a.
-  std::vector<std::size_t> truth = {0, 1, 1, 1, 2, 1, 1, 1};
-  const auto out = decode_states(scores_favouring(truth, 1.5), chain(1, 1.0));
-  EXPECT_EQ(out[4], 1u);
+  // One sample favouring b by 1.5 inside a run of a, with b -> a allowed, so
+  // only the switch cost decides: a -> b -> a is two changes, worth taking
+  // at 0.5 each (1 < 1.5) and not at 1 each (2 > 1.5).
+  const std::vector<std::size_t> truth = {0, 1, 1, 1, 2, 1, 1, 1};
+  DecoderNetwork net = chain(1, 1.0);
+  net.allowed[2][1] = 1;
+  auto out = decode_states(scores_favouring(truth, 1.5), net);
+  EXPECT_EQ(out, (std::vector<std::size_t>{0, 1, 1, 1, 1, 1, 1, 1}));
+  net.switch_cost = 0.5;
+  out = decode_states(scores_favouring(truth, 1.5), net);
+  EXPECT_EQ(out, truth);
 }
 
 // A contact touched, lost for two samples (a bounce) and held: with the

@@ -78,6 +78,14 @@ TEST(ResidualCovariance, MatchesMonteCarloOfThePoseNoise) {
   }
   // 20000 trials: about 1% relative error on the variances.
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(empirical(i, i) / C(i, i), 1.0, 0.05) << i;
+  // And the correlations, which the whitening's Cholesky factor carries
+  // (a correlation's standard error here is below 0.01).
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < i; ++j) {
+      const double model = C(i, j) / std::sqrt(C(i, i) * C(j, j));
+      const double seen = empirical(i, j) / std::sqrt(empirical(i, i) * empirical(j, j));
+      EXPECT_NEAR(seen, model, 0.04) << i << "," << j;
+    }
 }
 
 TEST(LikelihoodScores, TrueStateWithTrueParametersScoresNearTheMaximum) {

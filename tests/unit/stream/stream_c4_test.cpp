@@ -12,7 +12,7 @@ namespace contactid::stream {
 namespace {
 
 struct Decisions {
-  std::size_t probe_samples = 0, probe_decided_c4 = 0, contact_decided_c4 = 0;
+  std::size_t probe_samples = 0, probe_decided_c4 = 0, contact_samples = 0, contact_decided_c4 = 0;
 };
 
 // The exact probing log through the engine, the noise configured at 0.05 mm
@@ -44,6 +44,7 @@ Decisions stream_probes(bool prior) {
       ++d.probe_samples;
       d.probe_decided_c4 += decided == "c4";
     } else if (label != "free") {
+      ++d.contact_samples;
       d.contact_decided_c4 += decided == "c4";
     }
   }
@@ -52,6 +53,8 @@ Decisions stream_probes(bool prior) {
 
 TEST(StreamC4, TheProbesAreDecidedC4AfterTheCausalLagWithThePriorsValues) {
   const Decisions d = stream_probes(true);
+  ASSERT_EQ(d.probe_samples, 300u);  // three 2 s probes at 50 Hz
+  ASSERT_GT(d.contact_samples, 1000u);
   std::printf("c4 probes streamed: %zu of %zu probe samples decided c4\n", d.probe_decided_c4,
               d.probe_samples);
   // One residual of log 3 per sample against the change's 50: the filter
@@ -62,6 +65,8 @@ TEST(StreamC4, TheProbesAreDecidedC4AfterTheCausalLagWithThePriorsValues) {
 
 TEST(StreamC4, WithoutThePriorsValuesC4IsNeverDecided) {
   const Decisions d = stream_probes(false);
+  ASSERT_EQ(d.probe_samples, 300u);
+  ASSERT_GT(d.contact_samples, 1000u);
   EXPECT_EQ(d.probe_decided_c4, 0u);
   EXPECT_EQ(d.contact_decided_c4, 0u);
 }

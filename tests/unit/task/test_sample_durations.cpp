@@ -81,7 +81,14 @@ TEST(SampleDurations, InputsOfDifferentRatesAreRefusedByName) {
     EXPECT_EQ(e.file(), "b.csv");
     EXPECT_NE(e.reason().find("but a.csv every 0.02 s"), std::string::npos) << e.reason();
   }
-  EXPECT_THROW(common_sample_period({sampled("c.csv", 0.02, 1)}), InputError);
+  try {
+    common_sample_period({sampled("c.csv", 0.02, 1)});
+    FAIL() << "no InputError for a single sample";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "c.csv");
+    EXPECT_NE(e.reason().find("too few samples to tell the sampling rate"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SampleDurations, AWindowOfAFewMillisecondsIsWarnedAbout) {

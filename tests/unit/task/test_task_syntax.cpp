@@ -154,8 +154,22 @@ namespace {
 // yaml-cpp 0.7's LoadAll never returns on a lone ',' (yaml-cpp#1040); the
 // loader must come back with an error instead (found by fuzz_task_config).
 TEST(TaskSyntax, MalformedYamlThatHangsLoadAllIsAnError) {
-  EXPECT_THROW(parse_task_config(",", "comma.yaml"), ConfigError);
-  EXPECT_THROW(parse_task_config("task: a\n---\ntask: b\n", "two.yaml"), ConfigError);
+  // The message names the file and the line of the problem.
+  const auto expect_error = [](const std::string& text, const std::string& file,
+                               const std::string& located) {
+    try {
+      parse_task_config(text, file);
+      ADD_FAILURE() << "no ConfigError for " << file;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), file) << e.what();
+      EXPECT_EQ(e.line(), 1u) << e.what();
+      EXPECT_NE(std::string(e.what()).find(located), std::string::npos) << e.what();
+    }
+  };
+  expect_error(",", "comma.yaml",
+               "comma.yaml:1: a task file holds one YAML document, found more than one");
+  expect_error("task: a\n---\ntask: b\n", "two.yaml",
+               "two.yaml:2: a task file holds one YAML document, found more than one");
 }
 
 }  // namespace
