@@ -58,6 +58,11 @@ void BM_PipelineThreads(benchmark::State& st) {
       segmentation_setup(task, test::task_states(task), estimation_options(task));
   const std::vector<std::vector<PoseMatrix>> poses{test::simulated_log(1, 1, rate)};
   double seconds[2] = {0.0, 0.0};
+  // Untimed, with both threads: the first run pays what is paid once
+  // (plugins' lazy binding, the heap's growth and its second arena, cold
+  // caches), which would count against the one-thread run timed first.
+  setup.estimation.threads = 2;
+  benchmark::DoNotOptimize(segment_and_estimate(setup, poses).states.data());
   for (auto _ : st) {
     SegmentationOutcome out[2];
     for (unsigned threads : {1u, 2u}) {

@@ -30,6 +30,9 @@ double cpu_seconds() {
 template <typename Run>
 void measure_two_lengths(benchmark::State& st, const std::size_t samples[2], Run run) {
   double seconds[2] = {0.0, 0.0};
+  // Untimed: the first run pays what is paid once (plugins' lazy binding,
+  // the heap's growth, cold caches), which would count against the short log.
+  run(0);
   for (auto _ : st)
     for (int k = 0; k < 2; ++k) {
       const double start = cpu_seconds();
