@@ -34,6 +34,27 @@ RowFactor::RowFactor(Eigen::Index unknowns) : unknowns_(unknowns) {
   triangle_.setZero(unknowns + 1, unknowns + 1);
 }
 
+RowFactor::RowFactor(const RowFactor& other)
+    : unknowns_(other.unknowns_),
+      rows_(other.rows_),
+      triangle_(other.triangle_),
+      kinds_used_(other.kinds_used_) {
+  std::copy_n(other.kinds_.begin(), other.kinds_used_, kinds_.begin());
+}
+
+RowFactor& RowFactor::operator=(const RowFactor& other) {
+  if (this == &other) return *this;
+  unknowns_ = other.unknowns_;
+  rows_ = other.rows_;
+  triangle_ = other.triangle_;
+  std::copy_n(other.kinds_.begin(), other.kinds_used_, kinds_.begin());
+  // Kinds beyond the ones in use stay empty, as kind() promises.
+  for (int k = other.kinds_used_; k < kinds_used_; ++k)
+    kinds_[static_cast<std::size_t>(k)] = KindMoments{};
+  kinds_used_ = other.kinds_used_;
+  return *this;
+}
+
 void RowFactor::clear() {
   rows_ = 0;
   triangle_.setZero();
@@ -41,13 +62,14 @@ void RowFactor::clear() {
   kinds_used_ = 0;
 }
 
-void RowFactor::reflect_in(double* block, Eigen::Index m, bool triangular) {
+void RowFactor::reflect_in(double* block, Eigen::Index m, Eigen::Index first) {
   const Eigen::Index n = unknowns_ + 1;
-  for (Eigen::Index j = 0; j < n; ++j) {
+  const bool triangular = first >= 0;
+  for (Eigen::Index j = triangular ? first : 0; j < n; ++j) {
     // Rows of the block that can be nonzero in column j: all of a dense
-    // block, rows 0..j of a triangle (row i of one is zero before column i,
-    // and the reflections keep it so).
-    const Eigen::Index active = triangular ? std::min(m, j + 1) : m;
+    // block, rows 0..j - first of a triangle (row i of one is zero before
+    // column first + i, and the reflections keep it so).
+    const Eigen::Index active = triangular ? std::min(m, j - first + 1) : m;
     double sigma = 0.0;
     for (Eigen::Index i = 0; i < active; ++i) sigma += block[i * n + j] * block[i * n + j];
     if (sigma == 0.0) continue;
@@ -66,7 +88,10 @@ void RowFactor::reflect_in(double* block, Eigen::Index m, bool triangular) {
     const double scale = 1.0 / (mu * (mu + std::abs(alpha)));  // one division on the serial path
     const double inverse_mu = scale * (mu + std::abs(alpha));
     t[j] = mu;
-    if (active == 1) {
+    // The zero rows a triangle's merge leaves out (merge) still count here,
+    // so that the merge gives the whole triangle's result to the bit.
+    const Eigen::Index rows_in_column = triangular ? j + 1 : m;
+    if (rows_in_column == 1) {
       // One row: the Givens rotation, whose row update c b_l - s t_l keeps
       // the row's relative accuracy where b_l - f c would cancel (a row
       // much larger than the triangle's).
@@ -107,7 +132,7 @@ void RowFactor::add_row_block(std::span<const double> rows_with_b, std::span<con
   for (std::size_t first = 0; first < kinds.size(); first += kBlockRows) {
     const std::size_t m = std::min<std::size_t>(kBlockRows, kinds.size() - first);
     std::copy_n(rows_with_b.begin() + static_cast<std::ptrdiff_t>(first * n), m * n, block.begin());
-    reflect_in(block.data(), static_cast<Eigen::Index>(m), false);
+    reflect_in(block.data(), static_cast<Eigen::Index>(m), -1);
   }
   for (std::size_t i = 0; i < kinds.size(); ++i) {
     const int kind = kinds[i];
@@ -144,12 +169,17 @@ void RowFactor::merge(const RowFactor& other) {
   if (other.unknowns_ != unknowns_)
     throw std::invalid_argument("RowFactor::merge: different numbers of unknowns");
   const Eigen::Index n = unknowns_ + 1;
-  // The other triangle's rows as one triangular block.
+  // The other triangle's rows from its first nonzero one, as one triangular
+  // block. Zero rows would add exact zeros to every sum and stay zero, so
+  // leaving them out changes no bit; a factor of prior rows on the last
+  // unknowns only (the stream's fixed globals) has all but those zero.
+  Eigen::Index first = 0;
+  while (first < n && (other.triangle_.row(first).tail(n - first).array() == 0.0).all()) ++first;
   std::array<double, (kMaxUnknowns + 1) * (kMaxUnknowns + 1)> block{};
-  for (Eigen::Index i = 0; i < n; ++i)
+  for (Eigen::Index i = first; i < n; ++i)
     for (Eigen::Index l = i; l < n; ++l)
-      block[static_cast<std::size_t>(i * n + l)] = other.triangle_(i, l);
-  reflect_in(block.data(), n, true);
+      block[static_cast<std::size_t>((i - first) * n + l)] = other.triangle_(i, l);
+  if (first < n) reflect_in(block.data(), n - first, first);
   for (int k = 0; k < other.kinds_used_; ++k)
     kinds_[static_cast<std::size_t>(k)].merge(other.kinds_[static_cast<std::size_t>(k)]);
   if (other.kinds_used_ > kinds_used_) kinds_used_ = other.kinds_used_;

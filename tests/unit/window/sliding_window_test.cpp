@@ -150,6 +150,73 @@ TEST(RowFactor, RowsBlocksAndMergesGiveTheUniqueTriangle) {
   }
 }
 
+// The stream merges a factor of prior rows on the last unknowns only into
+// every window: its triangle's first rows are zero, and merge leaves them
+// out. The result must still be the unique triangle of all the rows.
+TEST(RowFactor, MergingAFactorWhoseFirstRowsAreZeroGivesTheUniqueTriangle) {
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> n01;
+  for (const Eigen::Index k : {2, 5, 9}) {
+    for (const Eigen::Index priors : {Eigen::Index{1}, k / 2, k}) {
+      const Eigen::Index m = 3 * (k + 1);
+      Eigen::MatrixXd Ab(m + priors, k + 1);
+      Ab.setZero();
+      for (Eigen::Index i = 0; i < m; ++i)
+        for (Eigen::Index j = 0; j <= k; ++j) Ab(i, j) = n01(rng);
+      // Prior rows: nonzero only in the last `priors` unknowns, b = 0.
+      for (Eigen::Index i = 0; i < priors; ++i)
+        for (Eigen::Index j = k - priors + i; j < k; ++j) Ab(m + i, j) = 10.0 * n01(rng);
+      Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(Ab)
+                              .matrixQR()
+                              .topRows(k + 1)
+                              .triangularView<Eigen::Upper>();
+      for (Eigen::Index i = 0; i <= k; ++i)
+        if (R(i, i) < 0.0) R.row(i) *= -1.0;
+
+      RowFactor rows(k), prior(k);
+      rows.add_rows(Ab.topRows(m).leftCols(k), Ab.topRows(m).col(k), {});
+      prior.add_rows(Ab.bottomRows(priors).leftCols(k), Ab.bottomRows(priors).col(k), {});
+      if (priors < k) {
+        ASSERT_EQ(prior.triangle().topRows(k - priors).cwiseAbs().maxCoeff(), 0.0);
+      }
+      rows.merge(prior);
+      EXPECT_EQ(rows.rows(), static_cast<std::size_t>(m + priors));
+      const Eigen::MatrixXd T = rows.triangle();
+      for (Eigen::Index i = 0; i <= k; ++i)
+        EXPECT_LT((T.row(i) - R.row(i)).norm(), 1e-11 * R.row(i).norm())
+            << "k " << k << " priors " << priors << " row " << i;
+    }
+  }
+  // A factor without rows merges as nothing.
+  RowFactor rows(3), empty(3);
+  rows.add_rows(Eigen::MatrixXd::Identity(4, 3), Eigen::VectorXd::Ones(4), {});
+  const Eigen::MatrixXd before = rows.triangle();
+  rows.merge(empty);
+  EXPECT_EQ(Eigen::MatrixXd(rows.triangle()), before);
+}
+
+// A copy carries only the kinds in use; copying over a factor that had more
+// must leave those empty.
+TEST(RowFactor, CopyingOverAFactorWithMoreKindsLeavesTheRestEmpty) {
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Ones(4, 2);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(4, 1.0, 4.0);
+  const std::vector<int> few{0, 1, 0, 1}, many{0, 5, 9, 9};
+  RowFactor small(2), large(2);
+  small.add_rows(A, b, few);
+  large.add_rows(A, b, many);
+  EXPECT_GT(large.kind(9).count, 0.0);
+  large = small;
+  for (int k = 0; k < window::kMaxRowKinds; ++k) {
+    EXPECT_EQ(large.kind(k).count, small.kind(k).count) << k;
+    EXPECT_EQ(large.kind(k).m2, small.kind(k).m2) << k;
+  }
+  EXPECT_EQ(large.centred_total_sum_of_squares(), small.centred_total_sum_of_squares());
+  const RowFactor copied(large);
+  EXPECT_EQ(copied.kind(1).mean, small.kind(1).mean);
+  EXPECT_EQ(copied.kind(5).count, 0.0);
+  EXPECT_EQ(Eigen::MatrixXd(copied.triangle()), Eigen::MatrixXd(small.triangle()));
+}
+
 TEST(RowFactor, RefusesSizesItCannotHold) {
   EXPECT_THROW(RowFactor(window::kMaxUnknowns + 1), std::invalid_argument);
   RowFactor f(2);

@@ -51,6 +51,11 @@ class RowFactor {
   /// An empty factor for `unknowns` columns of A.
   /// \throw std::invalid_argument when unknowns exceeds kMaxUnknowns.
   explicit RowFactor(Eigen::Index unknowns);
+  // Copies only what is in use (the triangle's n x n values, the kinds
+  // seen): the moving windows copy factors several times per sample, and
+  // most kinds are empty.
+  RowFactor(const RowFactor& other);
+  RowFactor& operator=(const RowFactor& other);
 
   /// Adds rows [A b]; kinds[i] is row i's kind, or `kinds` is empty for rows
   /// that take no part in R^2 (prior rows, whitened rows).
@@ -82,9 +87,10 @@ class RowFactor {
   // Rows reduced by one reflection per column (a sample has a few).
   static constexpr std::size_t kBlockRows = 8;
   // Reduces [triangle; block] to the triangle, m rows of unknowns + 1 values;
-  // `triangular`: row i of the block is zero before column i. The block is
-  // overwritten.
-  void reflect_in(double* block, Eigen::Index m, bool triangular);
+  // first >= 0: row i of the block is zero before column first + i (a
+  // triangle's rows from row `first`); first < 0: a dense block. The block
+  // is overwritten.
+  void reflect_in(double* block, Eigen::Index m, Eigen::Index first);
 
   Eigen::Index unknowns_ = 0;
   std::size_t rows_ = 0;
