@@ -130,17 +130,28 @@ Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNet
   }
   Eigen::MatrixXd out =
       Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(S));
+  std::vector<double> weight(S);
   auto take_marginals = [&](std::size_t i, const std::vector<double>& beta) {
     if (i / block != loaded) {
       loaded = i / block;
       forward_block(loaded);
     }
     const double* a = &alpha[(i - loaded * block) * X];
-    std::vector<double> weight(S, kImpossible);
     double total = kImpossible;
     for (std::size_t s = 0; s < S; ++s) {
-      for (std::size_t k = 0; k < m; ++k)
-        weight[s] = log_add(weight[s], a[at(s, k)] + beta[at(s, k)]);
+      // log of the sum over the chain's m sub-states, shifted by their
+      // largest term: one exp per sub-state and one log per state, where a
+      // log_add per sub-state took an exp and a log1p each (m is 200 for a
+      // 0.2 s minimum run at 1 kHz, and this was most of the posteriors' time).
+      double hi = kImpossible;
+      for (std::size_t k = 0; k < m; ++k) hi = std::max(hi, a[at(s, k)] + beta[at(s, k)]);
+      if (hi == kImpossible) {
+        weight[s] = kImpossible;
+        continue;
+      }
+      double sum = 0.0;
+      for (std::size_t k = 0; k < m; ++k) sum += std::exp(a[at(s, k)] + beta[at(s, k)] - hi);
+      weight[s] = hi + std::log(sum);
       total = log_add(total, weight[s]);
     }
     if (total == kImpossible) return;  // no valid sequence at all
