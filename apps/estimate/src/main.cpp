@@ -235,6 +235,14 @@ int run(const Options& opt) {
       std::vector<std::vector<std::string>> labels;
       for (const auto& t : inputs) labels.push_back(t.labels);
       agreement = compare_segmentations(outcome->states, labels);
+      // A label the segmentation cannot give disagrees on every sample; say
+      // so rather than leave a low agreement to be puzzled over.
+      for (const auto& [label, row] : agreement->confusion)
+        if (std::none_of(states.begin(), states.end(),
+                         [&](const StateModel& m) { return m.name == label; }))
+          result.notes.push_back("label '" + label +
+                                 "' is not a state of the task: its samples count as "
+                                 "disagreements in the agreement with the label column");
     }
     extra =
         app::segmentation_json(*outcome, setup.method, model_poses.empty() ? poses : model_poses,

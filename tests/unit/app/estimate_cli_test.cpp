@@ -203,6 +203,38 @@ TEST(EstimateCli, ListPluginsShowsTheProjectPlugins) {
     EXPECT_NE(r.out.find(p), std::string::npos) << p;
 }
 
+// A label the task has no state for cannot agree with the automatic
+// segmentation anywhere: the run says so, beside the agreement it lowers.
+TEST(EstimateCli, ALabelNamingNoStateOfTheTaskIsNoted) {
+  std::ifstream in(kExample + "/insertion.csv");
+  std::ofstream out(tmp("relabelled.csv"));
+  std::string line;
+  std::size_t relabelled = 0;
+  while (std::getline(in, line)) {
+    const auto comma = line.rfind(',');
+    if (line.substr(comma + 1) == "c1" && relabelled < 40) {
+      line = line.substr(0, comma + 1) + "touching";
+      ++relabelled;
+    }
+    out << line << '\n';
+  }
+  out.close();
+  ASSERT_EQ(relabelled, 40u);
+  const CliRun r = run_cli("--task " + kExample + "/task.yaml --input " + tmp("relabelled.csv") +
+                           " --output " + tmp("R.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string note = "label 'touching' is not a state of the task";
+  EXPECT_NE(r.out.find(note), std::string::npos) << r.out;
+  std::ifstream result(tmp("R.json"));
+  const auto j = nlohmann::json::parse(result);
+  bool noted = false;
+  for (const auto& n : j["notes"]) noted = noted || n.get<std::string>().find(note) == 0;
+  EXPECT_TRUE(noted) << j["notes"];
+  EXPECT_TRUE(j["agreement"]["confusion"].contains("touching"));
+  for (const auto& n : j["notes"])
+    EXPECT_EQ(n.get<std::string>().find("label 'c1'"), std::string::npos) << n;
+}
+
 TEST(EstimateCli, AutomaticSegmentationOfTheExampleAgreesWithItsLabels) {
   const fs::path result = test_dir() / "auto.json", seg = test_dir() / "auto.csv";
   const CliRun r =
