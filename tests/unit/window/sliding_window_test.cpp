@@ -92,6 +92,18 @@ TEST(RowFactor, MergingEqualsAddingTheRowsAndPoolsTheKindMoments) {
   EXPECT_NEAR(all.centred_total_sum_of_squares(), sst, 1e-12 * sst);
 }
 
+// Eigen's Householder R of [A b] with its rows' signs turned so that the
+// diagonal is >= 0: the one triangle a factor of those rows must be.
+Eigen::MatrixXd unique_triangle(const Eigen::MatrixXd& Ab) {
+  Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(Ab)
+                          .matrixQR()
+                          .topRows(Ab.cols())
+                          .triangularView<Eigen::Upper>();
+  for (Eigen::Index i = 0; i < R.rows(); ++i)
+    if (R(i, i) < 0.0) R.row(i) *= -1.0;
+  return R;
+}
+
 // A full-rank [A b] has one upper triangle with a positive diagonal whose
 // T^T T is [A b]^T [A b]: Eigen's Householder R with its rows' signs turned.
 // Rows one at a time (Givens), in blocks of a sample's rows (one reflection
@@ -107,12 +119,7 @@ TEST(RowFactor, RowsBlocksAndMergesGiveTheUniqueTriangle) {
       for (Eigen::Index j = 0; j <= k; ++j)
         Ab(i, j) = n01(rng) * std::pow(10.0, -0.5 * static_cast<double>(j)) *
                    (i % 5 == 0 ? 1e3 : 1.0);  // every fifth row far larger
-    Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(Ab)
-                            .matrixQR()
-                            .topRows(k + 1)
-                            .triangularView<Eigen::Upper>();
-    for (Eigen::Index i = 0; i <= k; ++i)
-      if (R(i, i) < 0.0) R.row(i) *= -1.0;
+    const Eigen::MatrixXd R = unique_triangle(Ab);
     const Eigen::MatrixXd A = Ab.leftCols(k);
     const Eigen::VectorXd b = Ab.col(k);
 
@@ -166,12 +173,7 @@ TEST(RowFactor, MergingAFactorWhoseFirstRowsAreZeroGivesTheUniqueTriangle) {
       // Prior rows: nonzero only in the last `priors` unknowns, b = 0.
       for (Eigen::Index i = 0; i < priors; ++i)
         for (Eigen::Index j = k - priors + i; j < k; ++j) Ab(m + i, j) = 10.0 * n01(rng);
-      Eigen::MatrixXd R = Eigen::HouseholderQR<Eigen::MatrixXd>(Ab)
-                              .matrixQR()
-                              .topRows(k + 1)
-                              .triangularView<Eigen::Upper>();
-      for (Eigen::Index i = 0; i <= k; ++i)
-        if (R(i, i) < 0.0) R.row(i) *= -1.0;
+      const Eigen::MatrixXd R = unique_triangle(Ab);
 
       RowFactor rows(k), prior(k);
       rows.add_rows(Ab.topRows(m).leftCols(k), Ab.topRows(m).col(k), {});
