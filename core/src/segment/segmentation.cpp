@@ -105,6 +105,14 @@ std::vector<FixedValues> known_globals(const SegmentationSetup& setup,
 
 // At most this many hypotheses per state (windows spread evenly over the inputs).
 constexpr std::size_t kMaxHypotheses = 40;
+// The loop's rounds keep what the scores read from the poses alone
+// (pose_rows_for_scoring) from round to round while it takes at most this
+// much: each round otherwise asks the plugins for 7 rows per contact and
+// sample again (14% of a tilt search cell's time, perf 2026-12-25). At
+// ~8 KB per sample over the example's states, 50 Hz logs of up to ~10
+// minutes keep theirs; at 1 kHz they would take gigabytes, and are scored
+// as before.
+constexpr std::size_t kRoundRowsBudget = std::size_t{256} << 20;
 // Windows per stretch of the proposals' support (support_stretches).
 constexpr std::size_t kSupportPieceWindows = 20;
 
@@ -206,16 +214,25 @@ std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
       if (proposals[j].state == s) of_state.push_back(j);
     if (of_state.empty()) continue;
     const StateModel& state = setup.states[s];
-    std::vector<PoseRowsForScoring> rows(stretches.size());
-    parallel_for(stretches.size(), setup.estimation.threads,
-                 [&](std::size_t t) { rows[t] = pose_rows_for_scoring(state, stretches[t]); });
     ScoreSettings scores_only = setup.scores;
     scores_only.window_diagnostics = false;
+    // So are the unweighted window fits: every proposal fixes the state's
+    // globals, only to other values. Built before the proposals share them
+    // (likelihood_scores only reads a reference that holds its fits).
+    FixedValues globals_fixed;
+    for (const std::string& g : state.global_parameters()) globals_fixed.values[g] = 0.0;
+    std::vector<PoseRowsForScoring> rows(stretches.size());
+    std::vector<ReferenceFits> reference(stretches.size());
+    parallel_for(stretches.size(), setup.estimation.threads, [&](std::size_t t) {
+      rows[t] = pose_rows_for_scoring(state, stretches[t]);
+      reference[t] = reference_fits(rows[t].rows, globals_fixed, scores_only);
+    });
     parallel_for(of_state.size(), setup.estimation.threads, [&](std::size_t q) {
       Proposal& p = proposals[of_state[q]];
       for (std::size_t t = 0; t < stretches.size(); ++t)
-        for (double v :
-             likelihood_scores(state, stretches[t], p.values, noise, scores_only, &rows[t]).score)
+        for (double v : likelihood_scores(state, stretches[t], p.values, noise, scores_only,
+                                          &rows[t], &reference[t])
+                            .score)
           p.support += std::max(v, 0.0);
     });
   }
@@ -288,6 +305,18 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices
   double best_likelihood = -std::numeric_limits<double>::infinity();
   const std::size_t rounds = paper ? 1 : std::max<std::size_t>(setup.max_iterations, 1);
+  // Each input's and state's unweighted window fits, from round to round
+  // (the globals' values change, not which are fixed), and its rows while
+  // they fit the budget. The scores are the same to the bit with or without.
+  std::vector<ReferenceFits> reference(poses.size() * S);
+  std::vector<PoseRowsForScoring> round_rows(poses.size() * S);
+  std::vector<unsigned char> rows_built(poses.size() * S, 0);
+  std::size_t rows_bytes = 0;
+  for (std::size_t k = 0; k < poses.size() && !paper; ++k)
+    for (std::size_t s = 0; s < S; ++s)
+      if (!setup.states[s].contacts.empty() && !by_exact[s])
+        rows_bytes += pose_rows_bytes(setup.states[s], poses[k].size());
+  const bool keep_rows = rows_bytes <= kRoundRowsBudget;
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<std::vector<std::string>> labels(poses.size());
     std::vector<std::map<std::string, WindowDiagnostics>> windows(poses.size());
@@ -300,10 +329,18 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
       const std::size_t k = j / S, s = j % S;
       const StateModel& state = setup.states[s];
       if (state.contacts.empty()) return;  // free: the reference, score 0
-      scored[j] = paper ? paper_scores(state, poses[k], setup.scores)
-                  : by_exact[s]
-                      ? exact_condition_scores(state, poses[k], fixed[s], out.noise, setup.scores)
-                      : likelihood_scores(state, poses[k], fixed[s], out.noise, setup.scores);
+      if (paper) {
+        scored[j] = paper_scores(state, poses[k], setup.scores);
+      } else if (by_exact[s]) {
+        scored[j] = exact_condition_scores(state, poses[k], fixed[s], out.noise, setup.scores);
+      } else {
+        if (keep_rows && !rows_built[j]) {  // each j is one thread's
+          round_rows[j] = pose_rows_for_scoring(state, poses[k]);
+          rows_built[j] = 1;
+        }
+        scored[j] = likelihood_scores(state, poses[k], fixed[s], out.noise, setup.scores,
+                                      keep_rows ? &round_rows[j] : nullptr, &reference[j]);
+      }
     });
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const auto n = static_cast<Eigen::Index>(poses[k].size());

@@ -88,6 +88,39 @@ class FittedStarts {
   std::vector<std::size_t> first_;
 };
 
+FittedStarts fitted_starts(std::size_t n, const ScoreSettings& settings) {
+  const std::size_t W = std::min(settings.window, n);
+  return FittedStarts(n - W, std::clamp<std::size_t>(settings.window_stride, 1, W));
+}
+
+// ReferenceFits of the rows whose free columns are A_free and fixed ones
+// A_fixed.
+ReferenceFits compute_reference(const Eigen::Ref<const Eigen::MatrixXd>& A_free,
+                                const Eigen::VectorXd& b, const Eigen::MatrixXd& A_fixed,
+                                std::span<const Eigen::Index> offset, const Columns& cols,
+                                const FittedStarts& starts, std::size_t W) {
+  ReferenceFits out;
+  out.samples = offset.size() - 1;
+  out.fixed_columns = cols.fixed;
+  out.starts = starts.all();
+  out.window = W;
+  Eigen::MatrixXd B(b.size(), 1 + A_fixed.cols());
+  B.col(0) = b;
+  B.rightCols(A_fixed.cols()) = A_fixed;
+  out.solutions.reserve(starts.size());
+  for (const std::size_t start : starts.all()) {
+    const Eigen::Index r0 = offset[start], m = offset[start + W] - r0;
+    out.solutions.push_back(window::basic_solutions(A_free.middleRows(r0, m), B.middleRows(r0, m)));
+  }
+  return out;
+}
+
+bool holds_fits_of(const ReferenceFits& reference, std::size_t samples, const Columns& cols,
+                   const FittedStarts& starts, std::size_t W) {
+  return reference.samples == samples && reference.window == W &&
+         reference.fixed_columns == cols.fixed && reference.starts == starts.all();
+}
+
 StateScores empty_scores(std::size_t n) {
   StateScores out;
   out.score.assign(n, 0.0);
@@ -149,10 +182,29 @@ PoseRowsForScoring pose_rows_for_scoring(const StateModel& state,
   return out;
 }
 
+ReferenceFits reference_fits(const StateRows& rows, const FixedValues& fixed,
+                             const ScoreSettings& settings) {
+  const std::size_t n = rows.samples();
+  if (n == 0) return {};
+  const Columns cols = split_columns(rows.unknowns, fixed.values);
+  return compute_reference(columns_of(rows.A, cols.free), rows.b, columns_of(rows.A, cols.fixed),
+                           rows.offset, cols, fitted_starts(n, settings),
+                           std::min(settings.window, n));
+}
+
+std::size_t pose_rows_bytes(const StateModel& state, std::size_t samples) {
+  const auto rows = expected_rows(state);
+  const auto values = static_cast<std::size_t>(state_columns(state).unknown_count) + 1;
+  // Doubles: A and b in the state's rows, in the sample's own and in their
+  // six pose derivatives; then each of the sample's 14 blocks' heap header.
+  constexpr std::size_t kBlockOverhead = 32;
+  return samples * (sizeof(PoseSensitiveRows) + 8 * rows * values * 8 + 14 * kBlockOverhead);
+}
+
 StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatrix> poses,
                               const FixedValues& fixed, const PoseNoise& noise,
-                              const ScoreSettings& settings,
-                              const PoseRowsForScoring* precomputed) {
+                              const ScoreSettings& settings, const PoseRowsForScoring* precomputed,
+                              ReferenceFits* reference) {
   if (precomputed && (precomputed->sensitive.size() != poses.size() ||
                       precomputed->rows.samples() != poses.size()))
     throw std::invalid_argument("likelihood_scores: precomputed rows of other poses");
@@ -164,7 +216,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   const double worst_sample = static_cast<double>(expected_rows(state)) * worst_row;
   if (n == 0) return out;
   const std::size_t W = std::min(settings.window, n);
-  const FittedStarts starts(n - W, std::clamp<std::size_t>(settings.window_stride, 1, W));
+  const FittedStarts starts = fitted_starts(n, settings);
   // The fitted window that stands for the window `alignment` puts on sample
   // i: the fitted start nearest the aligned one among those containing i.
   auto fitted_window_of = [&](std::size_t i, WindowAlignment alignment) {
@@ -210,13 +262,25 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   // reach condition numbers far beyond 1e5, where no double-precision
   // solver pins the estimate down, and the moving window's, as good, moved
   // the scores by up to 5e-5 relative (docs/performance.md).
+  // Their factorisations depend on which unknowns are fixed, not on the
+  // values (ReferenceFits): computed once, each call only combines them.
   const std::vector<std::size_t>& fitted = starts.all();
   const Eigen::MatrixXd no_prior;
-  std::vector<Eigen::VectorXd> reference(starts.size());
-  {
-    const scoring::WindowRows unweighted{A_ext.leftCols(free_count), b, rows.offset, no_prior};
-    std::vector<window::RowsFit> fits = scoring::fit_windows(unweighted, fitted, W, false, false);
-    for (std::size_t k = 0; k < fits.size(); ++k) reference[k] = std::move(fits[k].x);
+  ReferenceFits own_reference;
+  const ReferenceFits* basis = reference;
+  if (!reference || !holds_fits_of(*reference, n, cols, starts, W)) {
+    own_reference = compute_reference(A_ext.leftCols(free_count), rows.b, A_fixed, rows.offset,
+                                      cols, starts, W);
+    if (reference) {
+      *reference = std::move(own_reference);
+    } else {
+      basis = &own_reference;
+    }
+  }
+  std::vector<Eigen::VectorXd> unweighted_fit(starts.size());
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const Eigen::MatrixXd& X = basis->solutions[k];
+    unweighted_fit[k] = X.col(0) - X.rightCols(nf) * cols.fixed_values;
   }
 
   // The fixed values may move within their uncertainty: their deviations
@@ -253,7 +317,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     const Eigen::Index r0 = rows.offset[i], m = rows.rows_of(i);
     bool ok = m > 0;
     if (ok) {
-      full_unknowns(reference[fitted_window_of(i, WindowAlignment::centered)], y);
+      full_unknowns(unweighted_fit[fitted_window_of(i, WindowAlignment::centered)], y);
       if (!precomputed) sensitive_rows(poses[i], sensitive);
       residual_covariance_of(precomputed ? precomputed->sensitive[i] : sensitive, y, noise, m, J,
                              C);

@@ -56,6 +56,25 @@ void slide_windows(const Eigen::Ref<const Eigen::MatrixXd>& A,
   }
 }
 
+namespace {
+
+// fit_rows' column scaling and pivoted QR of the scaled A (A has rows and
+// columns).
+struct ScaledQR {
+  Eigen::VectorXd scale;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+
+  ScaledQR(const Eigen::Ref<const Eigen::MatrixXd>& A, double rank_threshold)
+      : scale(A.colwise().norm().transpose()), qr(A.rows(), A.cols()) {
+    for (Eigen::Index j = 0; j < scale.size(); ++j)
+      if (!(scale(j) > 0.0)) scale(j) = 1.0;
+    qr.setThreshold(rank_threshold);
+    qr.compute(A * scale.cwiseInverse().asDiagonal());
+  }
+};
+
+}  // namespace
+
 RowsFit fit_rows(const Eigen::Ref<const Eigen::MatrixXd>& A,
                  const Eigen::Ref<const Eigen::VectorXd>& b, bool with_condition,
                  double rank_threshold) {
@@ -72,25 +91,31 @@ RowsFit fit_rows(const Eigen::Ref<const Eigen::MatrixXd>& A,
     fit.condition = 1.0;
     return fit;
   }
-  Eigen::VectorXd scale = A.colwise().norm().transpose();
-  for (Eigen::Index j = 0; j < k; ++j)
-    if (!(scale(j) > 0.0)) scale(j) = 1.0;
-  const Eigen::MatrixXd As = A * scale.cwiseInverse().asDiagonal();
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(As.rows(), k);
-  qr.setThreshold(rank_threshold);
-  qr.compute(As);
-  fit.rank = qr.rank();
-  fit.x = qr.solve(b).cwiseQuotient(scale);
+  const ScaledQR s(A, rank_threshold);
+  fit.rank = s.qr.rank();
+  fit.x = s.qr.solve(b).cwiseQuotient(s.scale);
   fit.chi2 = (b - A * fit.x).squaredNorm();
   if (!with_condition) return fit;
   // Fewer rows than unknowns: s_min is 0.
-  if (As.rows() >= k) {
-    const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(k, k).triangularView<Eigen::Upper>();
+  if (A.rows() >= k) {
+    const Eigen::MatrixXd R = s.qr.matrixR().topLeftCorner(k, k).triangularView<Eigen::Upper>();
     fit.condition = condition_number(R);
   } else {
     fit.condition = std::numeric_limits<double>::infinity();
   }
   return fit;
+}
+
+Eigen::MatrixXd basic_solutions(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                const Eigen::Ref<const Eigen::MatrixXd>& B, double rank_threshold) {
+  if (A.rows() != B.rows())
+    throw std::invalid_argument("basic_solutions: A and B have different numbers of rows");
+  const Eigen::Index k = A.cols();
+  if (A.rows() == 0 || k == 0) return Eigen::MatrixXd::Zero(k, B.cols());
+  const ScaledQR s(A, rank_threshold);
+  Eigen::MatrixXd X = s.qr.solve(B);
+  X.array().colwise() /= s.scale.array();
+  return X;
 }
 
 WindowFit fit_window(const RowFactor& factor, double rank_threshold, bool with_condition) {

@@ -210,6 +210,54 @@ TEST(LikelihoodScores, PrecomputedPoseRowsGiveTheSameScoresToTheBit) {
                std::invalid_argument);
 }
 
+// The loop's start and rounds reuse each state's unweighted window fits
+// (ReferenceFits) for other values of the same fixed unknowns: built for
+// other values, for the values themselves, or replaced because it was of
+// other fixed unknowns, the scores must be the ones without it, to the bit.
+TEST(LikelihoodScores, ReusedReferenceFitsGiveTheSameScoresToTheBit) {
+  const auto sim = simulate_noisy();
+  auto poses = to_matrices(sim.trajectory);
+  for (std::size_t i = 200; i < 210; ++i) poses[i].excluded = true;
+  ScoreSettings settings;
+  settings.window_stride = 3;
+  for (const StateModel& state :
+       {test::c1_tangent(), test::c2_tangent(), test::c3_tangent(), test::c23_tangent()}) {
+    FixedValues truth, off, first_only;
+    for (const std::string& g : state.global_parameters()) {
+      truth.values[g] = test::truth(sim, g);
+      off.values[g] = test::truth(sim, g) + 2e-4;
+    }
+    first_only.values[state.global_parameters().front()] =
+        truth.values[state.global_parameters().front()];
+    const StateScores direct = likelihood_scores(state, poses, truth, kNoise, settings);
+    const StateRows rows = state_rows(state, poses);
+    ReferenceFits of_other_values = reference_fits(rows, off, settings);
+    ReferenceFits of_other_unknowns = reference_fits(rows, first_only, settings);
+    const ReferenceFits kept = of_other_values;
+    const StateScores reused =
+        likelihood_scores(state, poses, truth, kNoise, settings, nullptr, &of_other_values);
+    EXPECT_TRUE(reused.score == direct.score) << state.name;
+    // It held these fits, so it was only read.
+    EXPECT_TRUE(of_other_values.solutions.size() == kept.solutions.size());
+    for (std::size_t k = 0; k < kept.solutions.size(); ++k)
+      ASSERT_TRUE(of_other_values.solutions[k] == kept.solutions[k]) << state.name << " " << k;
+    if (state.global_parameters().size() > 1) {
+      const StateScores replaced =
+          likelihood_scores(state, poses, truth, kNoise, settings, nullptr, &of_other_unknowns);
+      EXPECT_TRUE(replaced.score == direct.score) << state.name;
+      EXPECT_TRUE(of_other_unknowns.fixed_columns == kept.fixed_columns) << state.name;
+    }
+    // A log of another length: computed afresh, the same scores.
+    const std::span<const PoseMatrix> part = std::span<const PoseMatrix>(poses).first(300);
+    const StateScores part_direct = likelihood_scores(state, part, truth, kNoise, settings);
+    EXPECT_TRUE(
+        likelihood_scores(state, part, truth, kNoise, settings, nullptr, &of_other_values).score ==
+        part_direct.score)
+        << state.name;
+    EXPECT_EQ(of_other_values.samples, 300u);
+  }
+}
+
 // The whitened window fits and R^2 by a moving window (the default) against
 // each window fitted from its own rows (the reference,
 // ScoreSettings::incremental_windows false): every state, globals fitted,

@@ -483,6 +483,73 @@ TEST(FitRows, IsTheOracleFitOnEveryWindowOfTheNetwork) {
   EXPECT_TRUE(std::isinf(empty.condition));
 }
 
+// The segmentation fits b - A_f g for many values g of the unknowns it holds
+// fixed from one factorisation (ReferenceFits): each column of
+// basic_solutions must be fit_rows' estimate for that right side, and their
+// combination the estimate for b - A_f g. Each state's rows of every window,
+// with its globals fixed (the segmentation's case) and with only the first
+// column fixed (c1's windows then reach condition numbers near 1e7).
+TEST(BasicSolutions, TheirCombinationIsTheFitOfTheCombinedRightSide) {
+  const auto poses = test::simulated_log(9, 1);
+  const std::size_t W = 30;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> unit;
+  double worst_column = 0.0, worst_combined = 0.0;
+  std::size_t compared = 0;
+  for (const auto make :
+       {test::c1_tangent, test::c2_tangent, test::c3_tangent, test::c23_tangent}) {
+    const StateModel state = make();
+    const StateRows rows = state_rows(state, poses);
+    const auto globals = static_cast<Eigen::Index>(state.global_parameters().size());
+    for (const Eigen::Index nf : {globals, Eigen::Index{1}}) {
+      const Eigen::Index k = rows.A.cols() - nf;
+      for (std::size_t j = 0; j + W <= rows.samples(); j += 7) {
+        const Eigen::Index r0 = rows.offset[j], m = rows.offset[j + W] - r0;
+        const Eigen::MatrixXd A_free = rows.A.block(r0, nf, m, k);
+        const Eigen::MatrixXd A_fixed = rows.A.block(r0, 0, m, nf);
+        const Eigen::VectorXd b = rows.b.segment(r0, m);
+        Eigen::MatrixXd B(m, 1 + nf);
+        B << b, A_fixed;
+        const Eigen::MatrixXd X = window::basic_solutions(A_free, B);
+        ASSERT_EQ(X.rows(), k);
+        ASSERT_EQ(X.cols(), 1 + nf);
+        for (Eigen::Index c = 0; c <= nf; ++c) {
+          const Eigen::VectorXd x = window::fit_rows(A_free, B.col(c), false).x;
+          worst_column = std::max(worst_column, (X.col(c) - x).norm() / x.norm());
+        }
+        Eigen::VectorXd g(nf);
+        for (Eigen::Index a = 0; a < nf; ++a) g(a) = 0.01 * unit(rng);
+        const Eigen::VectorXd x = window::fit_rows(A_free, b - A_fixed * g, false).x;
+        const Eigen::VectorXd combined = X.col(0) - X.rightCols(nf) * g;
+        worst_combined = std::max(worst_combined, (combined - x).norm() / x.norm());
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 200u);
+  EXPECT_LT(worst_column, 1e-9);
+  EXPECT_LT(worst_combined, 1e-9);
+  std::cout << "worst relative difference: per column " << worst_column << ", combined "
+            << worst_combined << "\n";
+
+  // A rank-deficient A (a column twice): the same basic solution, the
+  // direction below the pivot threshold left at zero.
+  Eigen::MatrixXd A(6, 3);
+  A << 1, 2, 1, 0, 1, 0, 2, 0, 2, 1, 1, 1, 3, 1, 3, 0, 2, 0;
+  Eigen::MatrixXd B(6, 2);
+  B << 1, 0, 2, 1, 0, 1, 1, 1, 2, 0, 1, 3;
+  const Eigen::MatrixXd X = window::basic_solutions(A, B);
+  for (Eigen::Index c = 0; c < 2; ++c)
+    EXPECT_LT((X.col(c) - window::fit_rows(A, B.col(c)).x).norm(), 1e-12) << c;
+  EXPECT_EQ(window::fit_rows(A, B.col(0)).rank, 2);
+  // No rows, no columns: zeros of the shape asked for; rows that differ: an error.
+  EXPECT_TRUE(window::basic_solutions(Eigen::MatrixXd(0, 3), Eigen::MatrixXd(0, 2)) ==
+              Eigen::MatrixXd::Zero(3, 2));
+  EXPECT_EQ(window::basic_solutions(Eigen::MatrixXd(4, 0), Eigen::MatrixXd::Ones(4, 2)).size(), 0);
+  EXPECT_THROW(window::basic_solutions(Eigen::MatrixXd::Ones(4, 2), Eigen::MatrixXd::Ones(3, 1)),
+               std::invalid_argument);
+}
+
 TEST(SlideWindows, ChosenStartsGetTheFactorsOfTheFullSlideAndNothingElse) {
   const auto poses = test::simulated_log(9, 1);
   const StateRows rows = state_rows(test::c2_tangent(), poses);

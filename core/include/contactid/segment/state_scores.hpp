@@ -100,14 +100,44 @@ struct PoseRowsForScoring {
 };
 PoseRowsForScoring pose_rows_for_scoring(const StateModel& state,
                                          std::span<const PoseMatrix> poses);
+/// About how many bytes pose_rows_for_scoring(state, poses) takes for
+/// `samples` poses (every sample with its rows): callers keep one only when
+/// it is small.
+std::size_t pose_rows_bytes(const StateModel& state, std::size_t samples);
+
+/// The unweighted fits that place each sample's row covariance
+/// (likelihood_scores), in a form that serves any values of the unknowns
+/// held fixed: per fitted window, the basic solutions of its rows in the free
+/// columns for b and for each fixed column (window::basic_solutions), so
+/// that the fit of b - A_f g is the first column minus the others times g.
+/// They depend on the poses and on which unknowns are fixed, not on their
+/// values: the loop's start scores ~40 proposals of each state, and its
+/// rounds new values, with the same ones.
+struct ReferenceFits {
+  std::size_t samples = 0;
+  std::vector<Eigen::Index> fixed_columns;  ///< into StateRows::unknowns
+  std::vector<std::size_t> starts;          ///< the fitted window starts
+  std::size_t window = 0;
+  std::vector<Eigen::MatrixXd> solutions;  ///< per start: free x (1 + fixed)
+};
+
+/// The ReferenceFits of `rows` (state_rows of the poses) for the unknowns
+/// named in `fixed` and the windows `settings` fits.
+ReferenceFits reference_fits(const StateRows& rows, const FixedValues& fixed,
+                             const ScoreSettings& settings);
 
 /// Likelihood scores. Unknowns named in `fixed` take those values; the rest
 /// are fitted per window. `precomputed`, if given, must be
 /// pose_rows_for_scoring(state, poses): the scores are then the same to the bit.
+/// `reference`, if given, must be of these poses: where it holds the fits of
+/// the same fixed unknowns and windows it is used, otherwise they are
+/// computed and stored there (callers that share one across threads build it
+/// first with reference_fits). The scores are the same to the bit either way.
 StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatrix> poses,
                               const FixedValues& fixed, const PoseNoise& noise,
                               const ScoreSettings& settings,
-                              const PoseRowsForScoring* precomputed = nullptr);
+                              const PoseRowsForScoring* precomputed = nullptr,
+                              ReferenceFits* reference = nullptr);
 
 /// The paper's acceptance test per aligned window.
 StateScores paper_scores(const StateModel& state, std::span<const PoseMatrix> poses,

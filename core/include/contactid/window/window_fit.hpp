@@ -66,6 +66,17 @@ RowsFit fit_rows(const Eigen::Ref<const Eigen::MatrixXd>& A,
                  const Eigen::Ref<const Eigen::VectorXd>& b, bool with_condition = true,
                  double rank_threshold = kRankThreshold);
 
+/// fit_rows' estimate for each column of B at once: column c of the result
+/// is fit_rows(A, B.col(c)).x up to rounding (the same scaling, pivots and
+/// rank, which depend on A alone). A basic solution is linear in the right
+/// side, so the fit for B c is the result times c: the segmentation fits
+/// b - A_f g for many values g of the columns held fixed from one
+/// factorisation. Zero rows or columns of A give zeros.
+/// \throw std::invalid_argument when A and B have different row counts.
+Eigen::MatrixXd basic_solutions(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                const Eigen::Ref<const Eigen::MatrixXd>& B,
+                                double rank_threshold = kRankThreshold);
+
 /// |b - A x|^2 over the factor's rows.
 double residual_sum_of_squares(const RowFactor& factor, const Eigen::Ref<const Eigen::VectorXd>& x);
 
