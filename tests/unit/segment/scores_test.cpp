@@ -233,19 +233,24 @@ TEST(LikelihoodScores, ReusedReferenceFitsGiveTheSameScoresToTheBit) {
     const StateRows rows = state_rows(state, poses);
     ReferenceFits of_other_values = reference_fits(rows, off, settings);
     ReferenceFits of_other_unknowns = reference_fits(rows, first_only, settings);
-    const ReferenceFits kept = of_other_values;
     const StateScores reused =
         likelihood_scores(state, poses, truth, kNoise, settings, nullptr, &of_other_values);
     EXPECT_TRUE(reused.score == direct.score) << state.name;
-    // It held these fits, so it was only read.
-    EXPECT_TRUE(of_other_values.solutions.size() == kept.solutions.size());
-    for (std::size_t k = 0; k < kept.solutions.size(); ++k)
-      ASSERT_TRUE(of_other_values.solutions[k] == kept.solutions[k]) << state.name << " " << k;
+    // It is read, not computed again: fits moved by 1 mm move c2's and c23's
+    // scores. (c1's and c3's do not depend on where their window constants
+    // are fitted: moving them changed no bit.)
+    ReferenceFits moved = of_other_values;
+    for (Eigen::MatrixXd& X : moved.solutions) X.col(0).array() += 1e-3;
+    const StateScores from_moved =
+        likelihood_scores(state, poses, truth, kNoise, settings, nullptr, &moved);
+    if (state.name == "c2" || state.name == "c23") {
+      EXPECT_FALSE(from_moved.score == direct.score) << state.name;
+    }
     if (state.global_parameters().size() > 1) {
       const StateScores replaced =
           likelihood_scores(state, poses, truth, kNoise, settings, nullptr, &of_other_unknowns);
       EXPECT_TRUE(replaced.score == direct.score) << state.name;
-      EXPECT_TRUE(of_other_unknowns.fixed_columns == kept.fixed_columns) << state.name;
+      EXPECT_TRUE(of_other_unknowns.fixed_columns == of_other_values.fixed_columns) << state.name;
     }
     // A log of another length: computed afresh, the same scores.
     const std::span<const PoseMatrix> part = std::span<const PoseMatrix>(poses).first(300);
