@@ -109,9 +109,9 @@ constexpr std::size_t kMaxHypotheses = 40;
 // (pose_rows_for_scoring) from round to round while it takes at most this
 // much: each round otherwise asks the plugins for 7 rows per contact and
 // sample again (14% of a tilt search cell's time, perf 2026-12-25). At
-// ~8 KB per sample over the example's states, 50 Hz logs of up to ~10
-// minutes keep theirs; at 1 kHz they would take gigabytes, and are scored
-// as before.
+// 6.9 KB per sample over the example's states (pose_rows_bytes' estimate),
+// 50 Hz logs of up to ~13 minutes keep theirs; 1 kHz logs of more than
+// ~40 s are scored as before (10 minutes would take gigabytes).
 constexpr std::size_t kRoundRowsBudget = std::size_t{256} << 20;
 // Windows per stretch of the proposals' support (support_stretches).
 constexpr std::size_t kSupportPieceWindows = 20;
