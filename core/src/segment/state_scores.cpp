@@ -360,9 +360,12 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     const std::size_t a = fitted_window_of(i, settings.alignment);
     if (std::isfinite(per_dof[a]) && r2_at[a].size() == 0) r2_at[a] = fits[a].x;
   }
+  // Without diagnostics no window is read: sliding the factor over every row
+  // only to evaluate nothing was a tenth of a 1 kHz run (perf, 2026-12-25).
   const std::vector<double> r2 =
-      scoring::window_r2({A_ext, b, rows.offset, no_prior}, rows.row_kind, fitted, W, r2_at,
-                         settings.incremental_windows);
+      diagnostics ? scoring::window_r2({A_ext, b, rows.offset, no_prior}, rows.row_kind, fitted, W,
+                                       r2_at, settings.incremental_windows)
+                  : std::vector<double>();
   r2_at.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t a = diagnostics ? fitted_window_of(i, settings.alignment) : 0;
