@@ -1,6 +1,8 @@
 #include "contactid/closure/state_system.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace contactid {
 
@@ -54,8 +56,8 @@ StateLayout state_layout(const StateModel& state, std::size_t segments) {
 
 namespace {
 
-// One contact's rows at every pose of a segment: the counts, and the 3 x
-// width blocks of a and 3-vectors of b one after another (width: the
+// One contact's rows at every pose of a run of samples: the counts, and the
+// 3 x width blocks of a and 3-vectors of b one after another (width: the
 // contact's parameters and constant coordinates). Rows past a pose's count
 // are not read.
 struct ContactRowsAlong {
@@ -86,6 +88,24 @@ struct ContactRowsAlong {
   }
 };
 
+}  // namespace
+
+struct StateRowsAlong::Contacts {
+  std::vector<ContactRowsAlong> of;
+};
+
+StateRowsAlong::StateRowsAlong(const StateModel& state, std::span<const PoseMatrix> poses)
+    : samples_(poses.size()) {
+  auto contacts = std::make_shared<Contacts>();
+  contacts->of.resize(state.contacts.size());
+  ContactRows scratch;
+  for (std::size_t c = 0; c < state.contacts.size(); ++c)
+    contacts->of[c].fill(state.contacts[c], poses, scratch);
+  contacts_ = std::move(contacts);
+}
+
+namespace {
+
 // One row of the state's system, as the builders receive it: the columns it
 // touches and A's and Z's values there, b, the row's kind and sample.
 struct StateRow {
@@ -95,25 +115,83 @@ struct StateRow {
   int kind = 0, sample = 0;
 };
 
-// Calls sink(row) for every row of the state over the segments, in order.
-// Every sample's rows first, so that each row's instrument can be made from
-// the same rows of the samples before and after it; each contact's rows of a
-// segment in one block (a heap block per sample cost more than the rows),
-// reused from segment to segment.
-template <class Sink>
-void for_each_row(const StateModel& state, const StateLayout& layout,
-                  std::span<const SegmentPoses> segments, bool with_z, Sink&& sink) {
-  // Column of each contact's parameter and of each of its constant coordinates.
-  std::vector<std::vector<Eigen::Index>> param_col(state.contacts.size());
-  std::vector<std::size_t> local_offset(state.contacts.size());
+// Where each contact's parameters and constant coordinates go in the layout.
+struct ContactColumns {
+  std::vector<std::vector<Eigen::Index>> param_col;
+  std::vector<std::size_t> local_offset;
+};
+
+ContactColumns contact_columns(const StateModel& state, const StateLayout& layout) {
+  ContactColumns out;
+  out.param_col.resize(state.contacts.size());
+  out.local_offset.resize(state.contacts.size());
   std::size_t offset = 0;
   for (std::size_t c = 0; c < state.contacts.size(); ++c) {
     for (const auto& p : state.contacts[c].parameters)
-      param_col[c].push_back(static_cast<Eigen::Index>(
+      out.param_col[c].push_back(static_cast<Eigen::Index>(
           std::find(layout.globals.begin(), layout.globals.end(), p) - layout.globals.begin()));
-    local_offset[c] = offset;
+    out.local_offset[c] = offset;
     offset += state.contacts[c].constant_coordinates.size();
   }
+  return out;
+}
+
+// Calls sink(row) for every row of segment s of the layout, whose samples
+// are `count` poses from pose `first` of the contacts' rows `along`. Every
+// sample's rows first, so that each row's instrument can be made from the
+// same rows of the segment's samples before and after it.
+template <class Sink>
+void segment_rows(const StateModel& state, const StateLayout& layout, const ContactColumns& columns,
+                  std::size_t s, const std::vector<ContactRowsAlong>& along, std::size_t first,
+                  std::size_t count, std::size_t first_sample_id, bool with_z, StateRow& row,
+                  Sink&& sink) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t at = first + i;
+    for (std::size_t c = 0; c < state.contacts.size(); ++c) {
+      const auto& contact = state.contacts[c];
+      const ContactRowsAlong& rows = along[c];
+      const int n = rows.count[at];
+      const bool before = i > 0 && rows.count[at - 1] == n;
+      const bool after = i + 1 < count && rows.count[at + 1] == n;
+      const auto own = rows.a(at);
+      const std::size_t P = contact.parameters.size();
+      for (int r = 0; r < n; ++r) {
+        // The row's instrument: the mean of the same row before and after,
+        // or the one neighbour there is, or the row itself.
+        auto z = [&](Eigen::Index j) {
+          if (before && after) return 0.5 * (rows.a(at - 1)(r, j) + rows.a(at + 1)(r, j));
+          if (before) return rows.a(at - 1)(r, j);
+          if (after) return rows.a(at + 1)(r, j);
+          return own(r, j);
+        };
+        row.columns.clear();
+        row.a.clear();
+        row.z.clear();
+        const std::size_t width = P + contact.constant_coordinates.size();
+        for (std::size_t j = 0; j < width; ++j) {
+          const auto jj = static_cast<Eigen::Index>(j);
+          row.columns.push_back(j < P ? columns.param_col[c][j]
+                                      : static_cast<Eigen::Index>(layout.local_column(
+                                            s, columns.local_offset[c] + j - P)));
+          row.a.push_back(own(r, jj));
+          if (with_z) row.z.push_back(z(jj));
+        }
+        row.b = rows.b[3 * at + static_cast<std::size_t>(r)];
+        row.kind = static_cast<int>(c * 3 + static_cast<std::size_t>(r));
+        row.sample = static_cast<int>(first_sample_id + i);
+        sink(row);
+      }
+    }
+  }
+}
+
+// Calls sink(row) for every row of the state over the segments, in order:
+// each contact's rows of a segment in one block (a heap block per sample
+// cost more than the rows), reused from segment to segment.
+template <class Sink>
+void for_each_row(const StateModel& state, const StateLayout& layout,
+                  std::span<const SegmentPoses> segments, bool with_z, Sink&& sink) {
+  const ContactColumns columns = contact_columns(state, layout);
   std::vector<ContactRowsAlong> rows(state.contacts.size());
   ContactRows scratch;
   StateRow row;
@@ -121,43 +199,8 @@ void for_each_row(const StateModel& state, const StateLayout& layout,
     const auto& seg = segments[s];
     for (std::size_t c = 0; c < state.contacts.size(); ++c)
       rows[c].fill(state.contacts[c], seg.poses, scratch);
-    for (std::size_t i = 0; i < seg.poses.size(); ++i) {
-      for (std::size_t c = 0; c < state.contacts.size(); ++c) {
-        const auto& contact = state.contacts[c];
-        const ContactRowsAlong& along = rows[c];
-        const int count = along.count[i];
-        const bool before = i > 0 && along.count[i - 1] == count;
-        const bool after = i + 1 < seg.poses.size() && along.count[i + 1] == count;
-        const auto own = along.a(i);
-        const std::size_t P = contact.parameters.size();
-        for (int r = 0; r < count; ++r) {
-          // The row's instrument: the mean of the same row before and after,
-          // or the one neighbour there is, or the row itself.
-          auto z = [&](Eigen::Index j) {
-            if (before && after) return 0.5 * (along.a(i - 1)(r, j) + along.a(i + 1)(r, j));
-            if (before) return along.a(i - 1)(r, j);
-            if (after) return along.a(i + 1)(r, j);
-            return own(r, j);
-          };
-          row.columns.clear();
-          row.a.clear();
-          row.z.clear();
-          const std::size_t width = P + contact.constant_coordinates.size();
-          for (std::size_t j = 0; j < width; ++j) {
-            const auto jj = static_cast<Eigen::Index>(j);
-            row.columns.push_back(
-                j < P ? param_col[c][j]
-                      : static_cast<Eigen::Index>(layout.local_column(s, local_offset[c] + j - P)));
-            row.a.push_back(own(r, jj));
-            if (with_z) row.z.push_back(z(jj));
-          }
-          row.b = along.b[3 * i + static_cast<std::size_t>(r)];
-          row.kind = static_cast<int>(c * 3 + static_cast<std::size_t>(r));
-          row.sample = static_cast<int>(seg.first_sample_id + i);
-          sink(row);
-        }
-      }
-    }
+    segment_rows(state, layout, columns, s, rows, 0, seg.poses.size(), seg.first_sample_id, with_z,
+                 row, sink);
   }
 }
 
@@ -201,10 +244,11 @@ LinearSystem build_state_system(const StateModel& state, std::span<const Segment
   return sys;
 }
 
-BlockSystem build_state_blocks(const StateModel& state, std::span<const SegmentPoses> segments,
-                               Instruments instruments) {
-  const bool with_z = instruments == Instruments::made;
-  const StateLayout layout = state_layout(state, segments.size());
+namespace {
+
+// The blocks of the rows that for_rows(sink) hands to sink, in order.
+template <class ForRows>
+BlockSystem blocks_of_rows(const StateLayout& layout, bool with_z, ForRows&& for_rows) {
   // The rows' entries, one after another (a few per row), then the blocks.
   std::vector<Eigen::Index> columns;
   std::vector<double> a, z;
@@ -214,7 +258,7 @@ BlockSystem build_state_blocks(const StateModel& state, std::span<const SegmentP
   sys.cols = static_cast<Eigen::Index>(layout.unknown_count());
   sys.unknowns = layout.names();
   sys.instruments = with_z;
-  for_each_row(state, layout, segments, with_z, [&](const StateRow& row) {
+  for_rows([&](const StateRow& row) {
     columns.insert(columns.end(), row.columns.begin(), row.columns.end());
     a.insert(a.end(), row.a.begin(), row.a.end());
     z.insert(z.end(), row.z.begin(), row.z.end());
@@ -242,6 +286,35 @@ BlockSystem build_state_blocks(const StateModel& state, std::span<const SegmentP
     }
   });
   return sys;
+}
+
+}  // namespace
+
+BlockSystem build_state_blocks(const StateModel& state, std::span<const SegmentPoses> segments,
+                               Instruments instruments) {
+  const bool with_z = instruments == Instruments::made;
+  const StateLayout layout = state_layout(state, segments.size());
+  return blocks_of_rows(layout, with_z,
+                        [&](auto&& sink) { for_each_row(state, layout, segments, with_z, sink); });
+}
+
+BlockSystem build_state_blocks(const StateModel& state, const StateRowsAlong& along,
+                               std::size_t first, std::size_t count, std::size_t first_sample_id,
+                               Instruments instruments) {
+  if (along.contacts_->of.size() != state.contacts.size())
+    throw std::invalid_argument("build_state_blocks: rows of another state");
+  if (first > along.samples() || count > along.samples() - first)
+    throw std::invalid_argument("build_state_blocks: samples " + std::to_string(first) + " + " +
+                                std::to_string(count) + " beyond the " +
+                                std::to_string(along.samples()) + " evaluated");
+  const bool with_z = instruments == Instruments::made;
+  const StateLayout layout = state_layout(state, 1);
+  const ContactColumns columns = contact_columns(state, layout);
+  StateRow row;
+  return blocks_of_rows(layout, with_z, [&](auto&& sink) {
+    segment_rows(state, layout, columns, 0, along.contacts_->of, first, count, first_sample_id,
+                 with_z, row, sink);
+  });
 }
 
 }  // namespace contactid

@@ -53,48 +53,45 @@ void offer(EstimationResult& result, const std::string& name, const ParameterEst
 }
 
 // The per-window estimates of every state's segments, in state, segment and
-// window order; each window is solved on its own (in parallel).
+// window order; each window is solved on its own (in parallel), from its
+// segment's rows evaluated once (each sample is in W / stride windows: at
+// 1 kHz the plugins' calls for 30 copies of every row were 6% of a run).
 void estimate_windows(const Context& ctx, const std::vector<StateModel>& states,
                       const EstimationOptions& options, EstimationResult& result) {
   const std::size_t W = options.window;
   if (W == 0) return;
-  struct Job {
-    const StateModel* state;
-    std::size_t segment, first;
-  };
-  std::vector<Job> jobs;
   for (const auto& state : states) {
     if (state.contacts.empty()) continue;
     for (std::size_t i = 0; i < result.segments.size(); ++i) {
       const Segment& seg = result.segments[i];
       if (seg.state != state.name || seg.size() < W) continue;
+      std::vector<std::size_t> firsts;
       for (std::size_t first = seg.first; first + W <= seg.last + 1; first += options.window_stride)
-        jobs.push_back(Job{&state, i, first});
+        firsts.push_back(first);
+      const StateRowsAlong along(state, segment_poses(ctx, seg, seg.first, seg.size()).poses);
+      std::vector<WindowEstimate> out(firsts.size());
+      parallel_for(firsts.size(), options.threads, [&](std::size_t j) {
+        const std::size_t first = firsts[j];
+        const BlockSystem sys = build_state_blocks(state, along, first - seg.first, W,
+                                                   ctx.sample_offset[seg.input] + first);
+        const Solution sol = solve_system(sys, options.window_solve);
+        WindowEstimate& w = out[j];
+        w.state = state.name;
+        w.segment = i;
+        w.t_center = 0.5 * (ctx.poses[seg.input][first].t + ctx.poses[seg.input][first + W - 1].t);
+        w.identifiable = sol.identifiable;
+        w.r2 = sol.r2;
+        w.condition_number = sol.condition_number;
+        w.unknowns = sol.unknowns;
+        if (sol.identifiable) {
+          w.value = sol.x;
+          w.std = sol.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+        }
+      });
+      result.windows.insert(result.windows.end(), std::make_move_iterator(out.begin()),
+                            std::make_move_iterator(out.end()));
     }
   }
-  std::vector<WindowEstimate> out(jobs.size());
-  parallel_for(jobs.size(), options.threads, [&](std::size_t j) {
-    const Job& job = jobs[j];
-    const Segment& seg = result.segments[job.segment];
-    const SegmentPoses sp = segment_poses(ctx, seg, job.first, W);
-    const BlockSystem sys = build_state_blocks(*job.state, std::span<const SegmentPoses>(&sp, 1));
-    const Solution sol = solve_system(sys, options.window_solve);
-    WindowEstimate& w = out[j];
-    w.state = job.state->name;
-    w.segment = job.segment;
-    w.t_center =
-        0.5 * (ctx.poses[seg.input][job.first].t + ctx.poses[seg.input][job.first + W - 1].t);
-    w.identifiable = sol.identifiable;
-    w.r2 = sol.r2;
-    w.condition_number = sol.condition_number;
-    w.unknowns = sol.unknowns;
-    if (sol.identifiable) {
-      w.value = sol.x;
-      w.std = sol.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
-    }
-  });
-  result.windows.insert(result.windows.end(), std::make_move_iterator(out.begin()),
-                        std::make_move_iterator(out.end()));
 }
 
 // The segments of `state` and their poses, for pass 1.

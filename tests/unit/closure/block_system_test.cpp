@@ -46,6 +46,22 @@ void expect_same_system(const LinearSystem& a, const LinearSystem& b) {
   EXPECT_EQ(a.unknowns, b.unknowns);
 }
 
+void expect_same_blocks(const BlockSystem& got, const BlockSystem& want) {
+  EXPECT_EQ(got.cols, want.cols);
+  EXPECT_EQ(got.b, want.b);
+  EXPECT_EQ(got.row_kind, want.row_kind);
+  EXPECT_EQ(got.row_sample, want.row_sample);
+  EXPECT_EQ(got.unknowns, want.unknowns);
+  EXPECT_EQ(got.instruments, want.instruments);
+  ASSERT_EQ(got.blocks.size(), want.blocks.size());
+  for (std::size_t k = 0; k < want.blocks.size(); ++k) {
+    EXPECT_EQ(got.blocks[k].first, want.blocks[k].first);
+    EXPECT_EQ(got.blocks[k].columns, want.blocks[k].columns);
+    EXPECT_EQ(got.blocks[k].A, want.blocks[k].A);
+    EXPECT_EQ(got.blocks[k].Z, want.blocks[k].Z);
+  }
+}
+
 double relative(const Eigen::MatrixXd& got, const Eigen::MatrixXd& want) {
   return (got - want).norm() / want.norm();
 }
@@ -74,6 +90,7 @@ double scaled_condition(const Eigen::MatrixXd& A) {
 
 TEST(BlockSystem, AStateOverSegmentsIsItsDenseSystemByBlocks) {
   for (const char* label : {"c1", "c2", "c23"}) {
+    SCOPED_TRACE(label);
     const Phases ph = noisy_phases(label);
     const StateModel state = std::string(label) == "c1"   ? c1_tangent()
                              : std::string(label) == "c2" ? c2_tangent()
@@ -95,16 +112,51 @@ TEST(BlockSystem, AStateOverSegmentsIsItsDenseSystemByBlocks) {
         EXPECT_LT(stored, static_cast<std::size_t>(dense.A.size()) * 3 / 4) << label;
       }
       // The same blocks whichever way the system was made.
-      const BlockSystem again = block_system(dense);
-      ASSERT_EQ(again.blocks.size(), blocks.blocks.size()) << label;
-      for (std::size_t k = 0; k < blocks.blocks.size(); ++k) {
-        EXPECT_EQ(again.blocks[k].first, blocks.blocks[k].first);
-        EXPECT_EQ(again.blocks[k].columns, blocks.blocks[k].columns);
-        EXPECT_EQ(again.blocks[k].A, blocks.blocks[k].A);
-        EXPECT_EQ(again.blocks[k].Z, blocks.blocks[k].Z);
-      }
+      expect_same_blocks(block_system(dense), blocks);
     }
   }
+}
+
+// The report's per-window estimates build each window from its segment's
+// rows evaluated once: every window, at the segment's ends (where a row's
+// instrument has one neighbour) and inside, must be the system built from
+// the window's own poses, to the bit.
+TEST(BlockSystem, AWindowOfRowsEvaluatedOnceIsTheWindowBuiltFromItsPoses) {
+  const std::map<std::string, StateModel> states{
+      {"c1", c1_tangent()}, {"c2", c2_tangent()}, {"c23", c23_tangent()}};
+  std::size_t windows = 0;
+  for (const char* label : {"c1", "c2", "c23"}) {
+    const Phases ph = noisy_phases(label);
+    const std::span<const PoseMatrix> run = ph.poses[1];
+    const std::size_t n = run.size(), id = ph.segments[1].first_sample_id;
+    ASSERT_GT(n, 40u) << label;
+    for (const auto& [name, state] : states) {  // a model on others' poses too
+      const StateRowsAlong along(state, run);
+      EXPECT_EQ(along.samples(), n);
+      for (const Instruments z : {Instruments::made, Instruments::omitted})
+        for (const std::size_t W : {std::size_t{1}, std::size_t{2}, std::size_t{30}, n})
+          for (std::size_t first = 0; first + W <= n; first += first + W + 7 >= n ? 1 : 7) {
+            const SegmentPoses own{run.subspan(first, W), id + first};
+            expect_same_blocks(
+                build_state_blocks(state, along, first, W, id + first, z),
+                build_state_blocks(state, std::span<const SegmentPoses>(&own, 1), z));
+            ++windows;
+          }
+    }
+  }
+  EXPECT_GT(windows, 1000u);
+}
+
+TEST(BlockSystem, RowsEvaluatedOnceRefuseOtherStatesAndSamplesPastThem) {
+  const Phases ph = noisy_phases("c23");
+  const std::span<const PoseMatrix> run = ph.poses[0];
+  const StateRowsAlong along(c23_tangent(), run);
+  EXPECT_THROW(build_state_blocks(c1_tangent(), along, 0, 5, 0), std::invalid_argument);
+  EXPECT_THROW(build_state_blocks(c23_tangent(), along, run.size() - 4, 5, 0),
+               std::invalid_argument);
+  EXPECT_THROW(build_state_blocks(c23_tangent(), along, run.size() + 1, 0, 0),
+               std::invalid_argument);
+  EXPECT_NO_THROW(build_state_blocks(c23_tangent(), along, run.size() - 5, 5, 0));
 }
 
 TEST(BlockSystem, ColumnsProductsAndSubsetsMatchTheDenseOnes) {

@@ -4,6 +4,7 @@
 // segment has its own copy of the contacts' window constants.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -72,6 +73,33 @@ LinearSystem build_state_system(const StateModel& state, std::span<const Segment
 /// dense: what the estimation over many segments solves (its dense A and Z
 /// grow as the square of the log length).
 BlockSystem build_state_blocks(const StateModel& state, std::span<const SegmentPoses> segments,
+                               Instruments instruments = Instruments::made);
+
+/// The state's contacts' rows at every pose of a run of samples, evaluated
+/// once: the systems of many overlapping windows of the run (the report's
+/// per-window estimates, each sample in window / stride of them) are then
+/// built without calling the plugins again. Copies share the rows.
+class StateRowsAlong {
+ public:
+  StateRowsAlong(const StateModel& state, std::span<const PoseMatrix> poses);
+  std::size_t samples() const { return samples_; }
+
+ private:
+  friend BlockSystem build_state_blocks(const StateModel&, const StateRowsAlong&, std::size_t,
+                                        std::size_t, std::size_t, Instruments);
+  struct Contacts;
+  std::shared_ptr<const Contacts> contacts_;
+  std::size_t samples_ = 0;
+};
+
+/// build_state_blocks of the one segment of `count` poses from pose `first`
+/// of `along` (its first sample id `first_sample_id`), from the rows
+/// evaluated there: the same system to the bit, instruments included (a
+/// row's neighbours are those inside the segment).
+/// \throw std::invalid_argument when `along` is of another state (another
+/// number of contacts) or the samples run past it.
+BlockSystem build_state_blocks(const StateModel& state, const StateRowsAlong& along,
+                               std::size_t first, std::size_t count, std::size_t first_sample_id,
                                Instruments instruments = Instruments::made);
 
 }  // namespace contactid
