@@ -160,9 +160,24 @@ std::vector<std::span<const PoseMatrix>> support_stretches(
   return out;
 }
 
+// What the loop's rounds keep per input and state (index input * states +
+// state): the unweighted window fits, from round to round (the globals'
+// values change, not which are fixed), and the rows while they fit the
+// budget. The scores are the same to the bit with or without.
+struct RoundRows {
+  std::vector<ReferenceFits> reference;
+  std::vector<PoseRowsForScoring> rows;
+  std::vector<unsigned char> built;
+  bool keep = false;
+};
+
+// A stretch that is a whole input scores the very poses the rounds score:
+// its rows and fits go to `rounds` (where it keeps rows) instead of being
+// built again there.
 std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
                                          const std::vector<std::vector<PoseMatrix>>& poses,
-                                         const PoseNoise& noise, std::size_t& support_samples) {
+                                         const PoseNoise& noise, std::size_t& support_samples,
+                                         RoundRows& rounds) {
   std::vector<FixedValues> fixed(setup.states.size());
   std::size_t total = 0;
   for (const auto& p : poses) total += p.size();
@@ -235,6 +250,14 @@ std::vector<FixedValues> initial_globals(const SegmentationSetup& setup,
                             .score)
           p.support += std::max(v, 0.0);
     });
+    for (std::size_t t = 0; t < stretches.size() && rounds.keep; ++t)
+      for (std::size_t k = 0; k < poses.size(); ++k)
+        if (stretches[t].data() == poses[k].data() && stretches[t].size() == poses[k].size()) {
+          const std::size_t j = k * setup.states.size() + s;
+          rounds.rows[j] = std::move(rows[t]);
+          rounds.built[j] = 1;
+          rounds.reference[j] = std::move(reference[t]);
+        }
   }
   std::vector<double> best(setup.states.size(), 0.0);
   for (auto& p : proposals)
@@ -294,29 +317,28 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   EstimationOptions inner = setup.estimation;
   inner.window = 0;  // per-window estimates only for the final report
 
-  std::vector<FixedValues> fixed(S);
-  if (!paper) fixed = initial_globals(setup, poses, out.noise, out.proposal_support_samples);
-  // The paper's acceptance test has no place for them: they stay rejected.
   std::vector<unsigned char> by_exact(S, 0);
   if (!paper)
     for (std::size_t s = 0; s < S; ++s) by_exact[s] = setup.states[s].only_exact_conditions();
-  std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
-  std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
-  std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices
-  double best_likelihood = -std::numeric_limits<double>::infinity();
-  const std::size_t rounds = paper ? 1 : std::max<std::size_t>(setup.max_iterations, 1);
-  // Each input's and state's unweighted window fits, from round to round
-  // (the globals' values change, not which are fixed), and its rows while
-  // they fit the budget. The scores are the same to the bit with or without.
-  std::vector<ReferenceFits> reference(poses.size() * S);
-  std::vector<PoseRowsForScoring> round_rows(poses.size() * S);
-  std::vector<unsigned char> rows_built(poses.size() * S, 0);
+  RoundRows kept;
+  kept.reference.resize(poses.size() * S);
+  kept.rows.resize(poses.size() * S);
+  kept.built.assign(poses.size() * S, 0);
   std::size_t rows_bytes = 0;
   for (std::size_t k = 0; k < poses.size() && !paper; ++k)
     for (std::size_t s = 0; s < S; ++s)
       if (!setup.states[s].contacts.empty() && !by_exact[s])
         rows_bytes += pose_rows_bytes(setup.states[s], poses[k].size());
-  const bool keep_rows = rows_bytes <= kRoundRowsBudget;
+  kept.keep = !paper && rows_bytes <= kRoundRowsBudget;
+
+  std::vector<FixedValues> fixed(S);
+  if (!paper) fixed = initial_globals(setup, poses, out.noise, out.proposal_support_samples, kept);
+  // The paper's acceptance test has no place for them: they stay rejected.
+  std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
+  std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
+  std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices
+  double best_likelihood = -std::numeric_limits<double>::infinity();
+  const std::size_t rounds = paper ? 1 : std::max<std::size_t>(setup.max_iterations, 1);
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<std::vector<std::string>> labels(poses.size());
     std::vector<std::map<std::string, WindowDiagnostics>> windows(poses.size());
@@ -334,12 +356,12 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
       } else if (by_exact[s]) {
         scored[j] = exact_condition_scores(state, poses[k], fixed[s], out.noise, setup.scores);
       } else {
-        if (keep_rows && !rows_built[j]) {  // each j is one thread's
-          round_rows[j] = pose_rows_for_scoring(state, poses[k]);
-          rows_built[j] = 1;
+        if (kept.keep && !kept.built[j]) {  // each j is one thread's
+          kept.rows[j] = pose_rows_for_scoring(state, poses[k]);
+          kept.built[j] = 1;
         }
         scored[j] = likelihood_scores(state, poses[k], fixed[s], out.noise, setup.scores,
-                                      keep_rows ? &round_rows[j] : nullptr, &reference[j]);
+                                      kept.keep ? &kept.rows[j] : nullptr, &kept.reference[j]);
       }
     });
     for (std::size_t k = 0; k < poses.size(); ++k) {
