@@ -35,24 +35,27 @@ Phases noisy_phases(const std::string& label, std::uint64_t seed = 3) {
   return out;
 }
 
+// What a dense and a block system share: b and each row's bookkeeping.
+template <class System>
+void expect_same_rows(const System& got, const System& want) {
+  EXPECT_EQ(got.b, want.b);
+  EXPECT_EQ(got.row_kind, want.row_kind);
+  EXPECT_EQ(got.row_sample, want.row_sample);
+  EXPECT_EQ(got.unknowns, want.unknowns);
+}
+
 void expect_same_system(const LinearSystem& a, const LinearSystem& b) {
   ASSERT_EQ(a.A.rows(), b.A.rows());
   ASSERT_EQ(a.A.cols(), b.A.cols());
   EXPECT_EQ(a.A, b.A);
   EXPECT_EQ(a.Z, b.Z);
-  EXPECT_EQ(a.b, b.b);
-  EXPECT_EQ(a.row_kind, b.row_kind);
-  EXPECT_EQ(a.row_sample, b.row_sample);
-  EXPECT_EQ(a.unknowns, b.unknowns);
+  expect_same_rows(a, b);
 }
 
 void expect_same_blocks(const BlockSystem& got, const BlockSystem& want) {
   EXPECT_EQ(got.cols, want.cols);
-  EXPECT_EQ(got.b, want.b);
-  EXPECT_EQ(got.row_kind, want.row_kind);
-  EXPECT_EQ(got.row_sample, want.row_sample);
-  EXPECT_EQ(got.unknowns, want.unknowns);
   EXPECT_EQ(got.instruments, want.instruments);
+  expect_same_rows(got, want);
   ASSERT_EQ(got.blocks.size(), want.blocks.size());
   for (std::size_t k = 0; k < want.blocks.size(); ++k) {
     EXPECT_EQ(got.blocks[k].first, want.blocks[k].first);
