@@ -317,6 +317,8 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   EstimationOptions inner = setup.estimation;
   inner.window = 0;  // per-window estimates only for the final report
 
+  // States scored by their exact conditions; the paper's acceptance test has
+  // no place for them: they stay rejected.
   std::vector<unsigned char> by_exact(S, 0);
   if (!paper)
     for (std::size_t s = 0; s < S; ++s) by_exact[s] = setup.states[s].only_exact_conditions();
@@ -333,7 +335,6 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
 
   std::vector<FixedValues> fixed(S);
   if (!paper) fixed = initial_globals(setup, poses, out.noise, out.proposal_support_samples, kept);
-  // The paper's acceptance test has no place for them: they stay rejected.
   std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
   std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
   std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices
