@@ -54,8 +54,9 @@ void offer(EstimationResult& result, const std::string& name, const ParameterEst
 
 // The per-window estimates of every state's segments, in state, segment and
 // window order; each window is solved on its own (in parallel), from its
-// segment's rows evaluated once (each sample is in W / stride windows: at
-// 1 kHz the plugins' calls for 30 copies of every row were 6% of a run).
+// segment's rows evaluated once (each sample is in W / stride windows, 30
+// at the defaults: their plugin calls were ~2% of a 1 kHz run, callgrind;
+// assembling each window's blocks, about 4%, is still done per window).
 void estimate_windows(const Context& ctx, const std::vector<StateModel>& states,
                       const EstimationOptions& options, EstimationResult& result) {
   const std::size_t W = options.window;

@@ -361,7 +361,7 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
     if (std::isfinite(per_dof[a]) && r2_at[a].size() == 0) r2_at[a] = fits[a].x;
   }
   // Without diagnostics no window is read: sliding the factor over every row
-  // only to evaluate nothing was a tenth of a 1 kHz run (perf, 2026-12-25).
+  // only to evaluate nothing was 6-9% of a run (callgrind, 2026-12-25).
   const std::vector<double> r2 =
       diagnostics ? scoring::window_r2({A_ext, b, rows.offset, no_prior}, rows.row_kind, fitted, W,
                                        r2_at, settings.incremental_windows)
