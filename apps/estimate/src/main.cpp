@@ -129,7 +129,7 @@ app::RefinementReport refine_result(const TaskConfig& task, const std::vector<St
     report.noise = {task.noise->position_std, task.noise->orientation_std, 0};
     report.noise_source = "task";
   } else {
-    report.noise = estimate_pose_noise(poses);
+    report.noise = estimate_pose_noise(poses, options.threads);
     report.noise_source = "estimated";
   }
   if (!(report.noise.position_std > kRoundingNoise) &&
@@ -189,7 +189,8 @@ int run(const Options& opt) {
   }
   std::vector<std::vector<PoseMatrix>> poses;
   for (const auto& t : inputs) poses.push_back(to_matrices(t));
-  const OutlierScreen screen = app::screen_inputs(task, inputs, poses, std::cerr);
+  const OutlierScreen screen =
+      app::screen_inputs(task, inputs, poses, std::cerr, static_cast<unsigned>(opt.threads));
   if (needs_sample_period(task.segmentation)) {
     const double period = common_sample_period(inputs);
     task.segmentation = at_sample_period(task.segmentation, period);
@@ -207,6 +208,7 @@ int run(const Options& opt) {
   nlohmann::json extra_search;
   std::vector<std::vector<PoseMatrix>> model_poses;
   RefinementOptions refinement_start = refinement_options(task);
+  refinement_start.threads = options.threads;
   if (opt.use_labels) {
     result = estimate_segments(states, poses, segments_from_labels(inputs), options);
   } else {

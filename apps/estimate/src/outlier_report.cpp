@@ -19,11 +19,12 @@ constexpr double kGapFactor = 3.0;  // a step this many median steps long is a g
 }  // namespace
 
 OutlierScreen screen_inputs(const TaskConfig& task, const std::vector<Trajectory>& inputs,
-                            std::vector<std::vector<PoseMatrix>>& poses, std::ostream& warnings) {
+                            std::vector<std::vector<PoseMatrix>>& poses, std::ostream& warnings,
+                            unsigned threads) {
   std::optional<PoseNoise> configured;
   if (task.noise) configured = PoseNoise{task.noise->position_std, task.noise->orientation_std, 0};
   const OutlierScreen screen =
-      screen_pose_outliers(poses, configured, task.estimation.outlier_threshold);
+      screen_pose_outliers(poses, configured, task.estimation.outlier_threshold, threads);
   if (screen.outliers.empty()) return screen;
   warnings << "warning: " << screen.outliers.size() << " of " << screen.samples
            << " samples are outliers (further than " << screen.threshold

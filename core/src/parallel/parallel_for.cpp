@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -55,6 +56,14 @@ void parallel_for(std::size_t count, unsigned threads,
   run();  // the calling thread is one of the workers
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+}
+
+void parallel_for_chunks(std::size_t count, std::size_t chunk, unsigned threads,
+                         const std::function<void(std::size_t, std::size_t)>& work) {
+  if (chunk == 0) throw std::invalid_argument("parallel_for_chunks: a chunk of 0 indices");
+  const std::size_t pieces = count / chunk + (count % chunk != 0);
+  parallel_for(pieces, threads,
+               [&](std::size_t p) { work(p * chunk, std::min(count, (p + 1) * chunk)); });
 }
 
 }  // namespace contactid

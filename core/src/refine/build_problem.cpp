@@ -1,10 +1,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <stdexcept>
 
+#include "contactid/parallel/parallel_for.hpp"
 #include "contactid/segment/state_rows.hpp"
 #include "exact_sample.hpp"
 #include "neighbour_pose.hpp"
@@ -242,6 +244,64 @@ Eigen::MatrixXd curvature_covariance(const StateModel& state, const StateColumns
   return moments.second_order;
 }
 
+namespace {
+
+// Samples per piece of work when a segment's samples are built in parallel:
+// enough that a piece outweighs handing it to a thread.
+constexpr std::size_t kSamplesPerChunk = 256;
+
+// Sample i of `input` as rows of `state` in the segment whose unknowns are
+// `y` (y_start their start values): nothing where the state has no rows
+// there or the weights' pose or moments are undefined. `noise_seen` is set
+// where the sample's rows are defined and its noise is not zero.
+std::optional<SampleRows> sample_rows(const StateModel& state, const StateColumns& columns,
+                                      const std::vector<PoseMatrix>& input, std::size_t i,
+                                      std::size_t input_index, const std::vector<YEntry>& y,
+                                      const Eigen::VectorXd& y_start, const PoseCovarianceAt& noise,
+                                      const TiltModel& tilt,
+                                      const std::array<std::size_t, kTiltAngles>& tilt_block,
+                                      std::vector<ContactRows>& scratch, bool& noise_seen) {
+  const PoseMatrix pose = tilted_pose(input[i], tilt.angles, tilt.pivot);
+  PoseSensitiveRows rows = pose_sensitive_rows(state, pose);
+  if (!rows.valid) return std::nullopt;
+  const PoseMatrix neighbours = neighbour_pose(input, i);
+  const PoseMatrix weight_pose = tilted_pose(neighbours, tilt.angles, tilt.pivot);
+  PoseSensitiveRows at_weight_pose = pose_sensitive_rows(state, weight_pose);
+  const Eigen::Matrix<double, 6, 6> factor =
+      covariance_factor(tilted_covariance(noise(input_index, i), tilt.angles), input_index, i);
+  const RowNoiseShift shift = pose_noise_shift(state, weight_pose, factor);
+  noise_seen = !factor.isZero(0.0);
+  if (!at_weight_pose.valid || !shift.valid || at_weight_pose.rows.rows() != rows.rows.rows())
+    return std::nullopt;
+  if (rows.rows.rows() > refinement::kMaxSampleRows)
+    throw std::invalid_argument("refine: state " + state.name + " gives " +
+                                std::to_string(rows.rows.rows()) + " rows per sample; at most " +
+                                std::to_string(refinement::kMaxSampleRows) + " are supported");
+  SampleRows sample;
+  if (tilt.any_free() &&
+      !add_tilt_columns(state, input[i], neighbours, tilt, tilt_block, rows.rows.rows(), sample))
+    return std::nullopt;
+  sample.A = rows.rows.A - shift.A;
+  sample.b = rows.rows.b - shift.b;
+  sample.Z = at_weight_pose.rows.A - shift.A;
+  for (std::size_t j = 0; j < 6; ++j) {
+    sample.dA[j] = Eigen::MatrixXd::Zero(sample.A.rows(), sample.A.cols());
+    sample.db[j] = Eigen::VectorXd::Zero(sample.b.size());
+    for (std::size_t k = 0; k < 6; ++k) {
+      const double f = factor(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j));
+      if (f == 0.0) continue;
+      sample.dA[j] += f * at_weight_pose.dA[k];
+      sample.db[j] += f * at_weight_pose.db[k];
+    }
+  }
+  sample.curvature = curvature_covariance(state, columns, weight_pose, factor, y_start, scratch);
+  if (sample.curvature.size() == 0) return std::nullopt;
+  sample.y = y;
+  return sample;
+}
+
+}  // namespace
+
 Problem build_problem(const std::vector<StateModel>& states,
                       const std::vector<std::vector<PoseMatrix>>& poses,
                       const EstimationResult& start, const PoseCovarianceAt& noise,
@@ -314,7 +374,6 @@ Problem build_problem(const std::vector<StateModel>& states,
                          0});
     problem.states.push_back(state.name);
     const StateColumns columns = state_columns(state);
-    std::vector<ContactRows> scratch;
 
     for (std::size_t s = 0; s < est->segments.size(); ++s) {
       const Segment& seg = start.segments[est->segments[s]];
@@ -351,46 +410,25 @@ Problem build_problem(const std::vector<StateModel>& states,
       const auto& input = poses.at(seg.input);
       const auto [first, last] = samples_within_margin(seg, input, options.boundary_margin);
       problem.boundary_samples_left_out += seg.size() - (last + 1 - first);
-      for (std::size_t i = first; i <= last; ++i) {
-        const PoseMatrix pose = tilted_pose(input[i], tilt.angles, tilt.pivot);
-        PoseSensitiveRows rows = pose_sensitive_rows(state, pose);
-        if (!rows.valid) continue;
-        const PoseMatrix neighbours = neighbour_pose(input, i);
-        const PoseMatrix weight_pose = tilted_pose(neighbours, tilt.angles, tilt.pivot);
-        PoseSensitiveRows at_weight_pose = pose_sensitive_rows(state, weight_pose);
-        const Eigen::Matrix<double, 6, 6> factor =
-            covariance_factor(tilted_covariance(noise(seg.input, i), tilt.angles), seg.input, i);
-        const RowNoiseShift shift = pose_noise_shift(state, weight_pose, factor);
-        any_noise = any_noise || !factor.isZero(0.0);
-        if (!at_weight_pose.valid || !shift.valid || at_weight_pose.rows.rows() != rows.rows.rows())
-          continue;
-        if (rows.rows.rows() > refinement::kMaxSampleRows)
-          throw std::invalid_argument(
-              "refine: state " + state.name + " gives " + std::to_string(rows.rows.rows()) +
-              " rows per sample; at most " + std::to_string(refinement::kMaxSampleRows) +
-              " are supported");
-        SampleRows sample;
-        if (tilt.any_free() && !add_tilt_columns(state, input[i], neighbours, tilt, tilt_block,
-                                                 rows.rows.rows(), sample))
-          continue;
-        sample.A = rows.rows.A - shift.A;
-        sample.b = rows.rows.b - shift.b;
-        sample.Z = at_weight_pose.rows.A - shift.A;
-        for (std::size_t j = 0; j < 6; ++j) {
-          sample.dA[j] = Eigen::MatrixXd::Zero(sample.A.rows(), sample.A.cols());
-          sample.db[j] = Eigen::VectorXd::Zero(sample.b.size());
-          for (std::size_t k = 0; k < 6; ++k) {
-            const double f = factor(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j));
-            if (f == 0.0) continue;
-            sample.dA[j] += f * at_weight_pose.dA[k];
-            sample.db[j] += f * at_weight_pose.db[k];
-          }
-        }
-        sample.curvature =
-            curvature_covariance(state, columns, weight_pose, factor, y_start, scratch);
-        if (sample.curvature.size() == 0) continue;
-        sample.y = y;
-        problem.samples.push_back(std::move(sample));
+      // Each sample's rows, weights and moments depend on its poses alone:
+      // built in parallel (chunks of samples, each with its own scratch)
+      // and taken in sample order, the same for any number of threads.
+      const std::size_t count = last >= first ? last + 1 - first : 0;
+      std::vector<std::optional<SampleRows>> built(count);
+      std::vector<unsigned char> noisy(count, 0);
+      parallel_for_chunks(
+          count, kSamplesPerChunk, options.threads, [&](std::size_t begin, std::size_t end) {
+            std::vector<ContactRows> scratch;
+            for (std::size_t j = begin; j < end; ++j) {
+              bool noise_seen = false;
+              built[j] = sample_rows(state, columns, input, first + j, seg.input, y, y_start, noise,
+                                     tilt, tilt_block, scratch, noise_seen);
+              noisy[j] = noise_seen;
+            }
+          });
+      for (std::size_t j = 0; j < count; ++j) {
+        any_noise = any_noise || noisy[j];
+        if (built[j]) problem.samples.push_back(std::move(*built[j]));
       }
     }
   }

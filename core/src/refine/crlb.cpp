@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "block_map.hpp"
+#include "contactid/parallel/ordered_sum.hpp"
 #include "exact_sample.hpp"
 #include "whitened_residual.hpp"
 
@@ -23,26 +24,41 @@ Eigen::MatrixXd residual_factor(const SampleRows& s, const Eigen::VectorXd& y) {
   return Eigen::LLT<Eigen::MatrixXd>(C).matrixL();
 }
 
+namespace {
+
+// A sample's J^T J over the blocks it touches.
+struct SampleInformation {
+  std::vector<std::size_t> touched;
+  Eigen::MatrixXd JtJ;
+};
+
+SampleInformation information_of(const SampleRows& s, const std::vector<double>& values) {
+  const Eigen::VectorXd y = assemble_y(s.y, values);
+  const Eigen::MatrixXd L = residual_factor(s, y);
+  // e = b + sum_k (g_k - at_k) (db_k - dA_k y) - A y over the touched blocks.
+  const BlockMap map = block_map(s, values);
+  Eigen::MatrixXd A_at = s.A;
+  for (const TiltColumn& c : s.tilts) A_at += (values[c.block] - c.at) * c.dA;
+  Eigen::MatrixXd G = -(A_at * map.dy);
+  for (std::size_t k = 0; k < s.tilts.size(); ++k) {
+    const auto col = static_cast<Eigen::Index>(map.touched.size() - s.tilts.size() + k);
+    G.col(col) += s.tilts[k].db - s.tilts[k].dA * y;
+  }
+  const Eigen::MatrixXd J = L.triangularView<Eigen::Lower>().solve(G);
+  return {map.touched, J.transpose() * J};
+}
+
+}  // namespace
+
 Information fisher_information(const Problem& problem, const std::vector<double>& values,
-                               double condition_limit) {
+                               double condition_limit, unsigned threads) {
   const auto nb = static_cast<Eigen::Index>(problem.blocks.size());
   Information info;
   info.fisher = Eigen::MatrixXd::Zero(nb, nb);
-  for (const SampleRows& s : problem.samples) {
-    const Eigen::VectorXd y = assemble_y(s.y, values);
-    const Eigen::MatrixXd L = residual_factor(s, y);
-    // e = b + sum_k (g_k - at_k) (db_k - dA_k y) - A y over the touched blocks.
-    const BlockMap map = block_map(s, values);
-    Eigen::MatrixXd A_at = s.A;
-    for (const TiltColumn& c : s.tilts) A_at += (values[c.block] - c.at) * c.dA;
-    Eigen::MatrixXd G = -(A_at * map.dy);
-    for (std::size_t k = 0; k < s.tilts.size(); ++k) {
-      const auto col = static_cast<Eigen::Index>(map.touched.size() - s.tilts.size() + k);
-      G.col(col) += s.tilts[k].db - s.tilts[k].dA * y;
-    }
-    const Eigen::MatrixXd J = L.triangularView<Eigen::Lower>().solve(G);
-    scatter_add(map.touched, J.transpose() * J, info.fisher);
-  }
+  ordered_sum<SampleInformation>(
+      problem.samples.size(), threads,
+      [&](std::size_t i) { return information_of(problem.samples[i], values); },
+      [&](const SampleInformation& s) { scatter_add(s.touched, s.JtJ, info.fisher); });
   // The exact conditions' information is taken at the pose the neighbours
   // predict, free of the sample's own noise: at its noisy pose the contact
   // point runs along a closely conforming rim with the noise (the peg's c2:

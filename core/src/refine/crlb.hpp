@@ -23,7 +23,9 @@ struct Information {
   std::string weakest_direction;
 };
 
+/// The samples' terms are computed on `threads` threads (0: every core) and
+/// summed in sample order: the same information for any number.
 Information fisher_information(const Problem& problem, const std::vector<double>& values,
-                               double condition_limit);
+                               double condition_limit, unsigned threads = 1);
 
 }  // namespace contactid::refinement

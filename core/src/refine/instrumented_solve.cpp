@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "block_map.hpp"
+#include "contactid/parallel/ordered_sum.hpp"
 #include "exact_sample.hpp"
 #include "whitened_residual.hpp"
 
@@ -35,56 +36,73 @@ double huber_weight(double huber_scale, double norm, Eigen::Index rows) {
   return norm > a ? a / norm : 1.0;
 }
 
-void add_score(const std::vector<std::size_t>& touched, const Eigen::MatrixXd& ZW,
-               const Eigen::MatrixXd& JA, const Eigen::MatrixXd& JZ, const Eigen::VectorXd& e,
-               double w, Sums& sums) {
-  const Eigen::VectorXd score = ZW * e;
-  scatter_add(touched, ZW * JA, sums.M);
-  scatter_add(touched, w * (ZW * JZ), sums.S);
-  scatter_add(touched, score * score.transpose(), sums.empirical);
-  for (std::size_t a = 0; a < touched.size(); ++a)
-    sums.g(static_cast<Eigen::Index>(touched[a])) += score(static_cast<Eigen::Index>(a));
+// One sample's share of the sums, over the blocks it touches: computed on
+// its own (in parallel), added in sample order (the same sums to the bit).
+struct SampleScore {
+  std::vector<std::size_t> touched;
+  Eigen::MatrixXd M, S;   ///< ZW J_A and w ZW J_Z (ZW = w Z^T W), on the touched blocks
+  Eigen::VectorXd score;  ///< w Z^T W e
+};
+
+SampleScore score_of(const std::vector<std::size_t>& touched, const Eigen::MatrixXd& ZW,
+                     const Eigen::MatrixXd& JA, const Eigen::MatrixXd& JZ, const Eigen::VectorXd& e,
+                     double w) {
+  return {touched, ZW * JA, w * (ZW * JZ), ZW * e};
+}
+
+void add_score(const SampleScore& s, Sums& sums) {
+  scatter_add(s.touched, s.M, sums.M);
+  scatter_add(s.touched, s.S, sums.S);
+  scatter_add(s.touched, s.score * s.score.transpose(), sums.empirical);
+  for (std::size_t a = 0; a < s.touched.size(); ++a)
+    sums.g(static_cast<Eigen::Index>(s.touched[a])) += s.score(static_cast<Eigen::Index>(a));
   ++sums.samples;
 }
 
-Sums accumulate(const Problem& problem, const std::vector<double>& values, double huber_scale) {
+SampleScore rows_score(const SampleRows& s, const std::vector<double>& values, double huber_scale) {
+  const Eigen::VectorXd y = assemble_y(s.y, values);
+  const BlockMap map = block_map(s, values);
+  // The rows at the tilt angles' values, as whitened_residual.hpp has
+  // them: A + sum_k (g_k - at_k) dA_k, and so b and the instruments' Z.
+  Eigen::MatrixXd A = s.A, Z = s.Z;
+  Eigen::VectorXd b = s.b;
+  for (const TiltColumn& c : s.tilts) {
+    const double moved = values[c.block] - c.at;
+    A += moved * c.dA;
+    b += moved * c.db;
+    Z += moved * c.dA_instrument;
+  }
+  const Eigen::VectorXd e = b - A * y;
+  // W = C^-1 with C as the least-squares problem whitens (at the
+  // neighbours' pose, free of this sample's noise).
+  const Eigen::MatrixXd L = residual_factor(s, y);
+  const Eigen::MatrixXd Linv =
+      L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(L.rows(), L.cols()));
+  const Eigen::MatrixXd W = Linv.transpose() * Linv;
+  const double w = huber_weight(huber_scale, (Linv * e).norm(), e.size());
+  Eigen::MatrixXd JA = -(A * map.dy), JZ = -(Z * map.dy);
+  // An angle's column (block_map puts the angles last): de/dg = db - dA y,
+  // and for the instruments the same at the neighbours' pose, which moves
+  // with the tilt as the sample's rows do but not with the sample's noise.
+  const auto first_tilt = static_cast<Eigen::Index>(map.touched.size() - s.tilts.size());
+  for (std::size_t k = 0; k < s.tilts.size(); ++k) {
+    const TiltColumn& c = s.tilts[k];
+    const Eigen::Index col = first_tilt + static_cast<Eigen::Index>(k);
+    JA.col(col) += c.db - c.dA * y;
+    JZ.col(col) += c.db_instrument - c.dA_instrument * y;
+  }
+  return score_of(map.touched, w * (JZ.transpose() * W), JA, JZ, e, w);
+}
+
+Sums accumulate(const Problem& problem, const std::vector<double>& values, double huber_scale,
+                unsigned threads) {
   const auto nb = static_cast<Eigen::Index>(problem.blocks.size());
   Sums sums{Eigen::MatrixXd::Zero(nb, nb), Eigen::MatrixXd::Zero(nb, nb),
             Eigen::MatrixXd::Zero(nb, nb), Eigen::VectorXd::Zero(nb), 0};
-  for (const SampleRows& s : problem.samples) {
-    const Eigen::VectorXd y = assemble_y(s.y, values);
-    const BlockMap map = block_map(s, values);
-    // The rows at the tilt angles' values, as whitened_residual.hpp has
-    // them: A + sum_k (g_k - at_k) dA_k, and so b and the instruments' Z.
-    Eigen::MatrixXd A = s.A, Z = s.Z;
-    Eigen::VectorXd b = s.b;
-    for (const TiltColumn& c : s.tilts) {
-      const double moved = values[c.block] - c.at;
-      A += moved * c.dA;
-      b += moved * c.db;
-      Z += moved * c.dA_instrument;
-    }
-    const Eigen::VectorXd e = b - A * y;
-    // W = C^-1 with C as the least-squares problem whitens (at the
-    // neighbours' pose, free of this sample's noise).
-    const Eigen::MatrixXd L = residual_factor(s, y);
-    const Eigen::MatrixXd Linv =
-        L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(L.rows(), L.cols()));
-    const Eigen::MatrixXd W = Linv.transpose() * Linv;
-    const double w = huber_weight(huber_scale, (Linv * e).norm(), e.size());
-    Eigen::MatrixXd JA = -(A * map.dy), JZ = -(Z * map.dy);
-    // An angle's column (block_map puts the angles last): de/dg = db - dA y,
-    // and for the instruments the same at the neighbours' pose, which moves
-    // with the tilt as the sample's rows do but not with the sample's noise.
-    const auto first_tilt = static_cast<Eigen::Index>(map.touched.size() - s.tilts.size());
-    for (std::size_t k = 0; k < s.tilts.size(); ++k) {
-      const TiltColumn& c = s.tilts[k];
-      const Eigen::Index col = first_tilt + static_cast<Eigen::Index>(k);
-      JA.col(col) += c.db - c.dA * y;
-      JZ.col(col) += c.db_instrument - c.dA_instrument * y;
-    }
-    add_score(map.touched, w * (JZ.transpose() * W), JA, JZ, e, w, sums);
-  }
+  ordered_sum<SampleScore>(
+      problem.samples.size(), threads,
+      [&](std::size_t i) { return rows_score(problem.samples[i], values, huber_scale); },
+      [&](const SampleScore& s) { add_score(s, sums); });
   // The exact conditions' residuals come whitened (W = I); their instrument
   // is their Jacobian at the pose the neighbours predict, where the weights
   // are taken: the Jacobian at the measured pose moves with the sample's own
@@ -102,7 +120,7 @@ Sums accumulate(const Problem& problem, const std::vector<double>& values, doubl
         !whitened_exact_jacobian(s, problem.tilt, v.data(), at_weight.data(), JZ, true))
       continue;
     const double w = huber_weight(huber_scale, e.norm(), e.size());
-    add_score(s.blocks, w * JZ.transpose(), JA, JZ, e, w, sums);
+    add_score(score_of(s.blocks, w * JZ.transpose(), JA, JZ, e, w), sums);
   }
   return sums;
 }
@@ -127,7 +145,7 @@ bool instrumentable(const Problem& problem) {
 }
 
 InstrumentedSolve instrumented_solve(const Problem& problem, std::vector<double>& values,
-                                     double huber_scale) {
+                                     double huber_scale, unsigned threads) {
   InstrumentedSolve out;
   const auto nb = static_cast<Eigen::Index>(values.size());
   std::vector<double> x = values;
@@ -135,7 +153,7 @@ InstrumentedSolve instrumented_solve(const Problem& problem, std::vector<double>
   Eigen::MatrixXd Minv;
   bool settled = false;
   for (int step = 0; step <= kMaxSteps; ++step) {
-    sums = accumulate(problem, x, huber_scale);
+    sums = accumulate(problem, x, huber_scale, threads);
     // Rows and columns scaled to a unit diagonal: the blocks mix metres and
     // radians, and the rank is judged on the scaled matrix.
     Eigen::VectorXd d = sums.M.diagonal().cwiseAbs().cwiseSqrt();

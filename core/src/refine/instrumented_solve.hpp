@@ -63,7 +63,9 @@ bool instrumentable(const Problem& problem);
 /// downweights a sample as the least-squares problem's Huber loss does.
 /// On failure (M singular on its scaled diagonal, a step not finite, or no
 /// settling in 10 steps) `values` are left unchanged and `reason` says why.
+/// The samples' scores are computed on `threads` threads (0: every core) and
+/// summed in sample order: the same result for any number.
 InstrumentedSolve instrumented_solve(const Problem& problem, std::vector<double>& values,
-                                     double huber_scale);
+                                     double huber_scale, unsigned threads = 1);
 
 }  // namespace contactid::refinement

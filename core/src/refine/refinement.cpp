@@ -321,7 +321,7 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
   // A direction the data does not excite would let the solver wander along
   // it until the iteration limit: say so from the start instead.
   if (const refinement::Information at_start =
-          refinement::fisher_information(problem, values, options.condition_limit);
+          refinement::fisher_information(problem, values, options.condition_limit, options.threads);
       at_start.covariance.size() == 0) {
     if (problem.circle)
       return without_circle(states, poses, start, noise, options, tilt,
@@ -394,7 +394,8 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
   std::optional<refinement::InstrumentedSolve> instrumented;
   const std::vector<double> least_squares = values;
   if (options.instruments && refinement::instrumentable(problem)) {
-    if (auto solve = refinement::instrumented_solve(problem, values, options.huber_scale);
+    if (auto solve =
+            refinement::instrumented_solve(problem, values, options.huber_scale, options.threads);
         solve.solved) {
       instrumented = std::move(solve);
     } else {
@@ -402,7 +403,7 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
     }
   }
   const refinement::Information info =
-      refinement::fisher_information(problem, values, options.condition_limit);
+      refinement::fisher_information(problem, values, options.condition_limit, options.threads);
   result.condition_number = info.condition_number;
   if (info.covariance.size() == 0) {
     result.reason = not_identifiable(info, options);

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
+#include "contactid/parallel/parallel_for.hpp"
 #include "pose_prediction.hpp"
 
 namespace contactid {
@@ -17,14 +19,19 @@ double robust_std(std::vector<double>& scaled_abs_errors) {
 
 }  // namespace
 
-PoseNoise estimate_pose_noise(std::span<const std::vector<PoseMatrix>> inputs) {
+PoseNoise estimate_pose_noise(std::span<const std::vector<PoseMatrix>> inputs, unsigned threads) {
   std::vector<double> position_errors, orientation_errors;
   PoseNoise noise;
   for (const auto& poses : inputs) {
-    for (std::size_t c = 0; c < poses.size(); ++c) {
-      if (poses[c].excluded) continue;
-      const auto e =
-          segment_detail::prediction_error(poses, c, segment_detail::Neighbours::symmetric);
+    std::vector<std::optional<segment_detail::PredictionError>> errors(poses.size());
+    parallel_for_chunks(poses.size(), segment_detail::kPredictionsPerChunk, threads,
+                        [&](std::size_t begin, std::size_t end) {
+                          for (std::size_t c = begin; c < end; ++c)
+                            if (!poses[c].excluded)
+                              errors[c] = segment_detail::prediction_error(
+                                  poses, c, segment_detail::Neighbours::symmetric);
+                        });
+    for (const auto& e : errors) {
       if (!e) continue;
       for (int a = 0; a < 3; ++a) {
         position_errors.push_back(std::abs(e->position(a)));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "contactid/parallel/parallel_for.hpp"
 #include "pose_prediction.hpp"
 
 namespace contactid {
@@ -53,12 +54,13 @@ std::vector<std::size_t> confirmed(std::vector<PoseMatrix>& poses,
 }  // namespace
 
 OutlierScreen screen_pose_outliers(std::vector<std::vector<PoseMatrix>>& inputs,
-                                   const std::optional<PoseNoise>& configured, double threshold) {
+                                   const std::optional<PoseNoise>& configured, double threshold,
+                                   unsigned threads) {
   OutlierScreen screen;
   screen.threshold = threshold;
   for (const auto& p : inputs) screen.samples += p.size();
   screen.noise_estimated = !configured.has_value();
-  screen.noise = configured ? *configured : estimate_pose_noise(inputs);
+  screen.noise = configured ? *configured : estimate_pose_noise(inputs, threads);
   if (threshold <= 0.0) return screen;
   // Exact data (zero noise) has no scale to measure a glitch against.
   if (!(screen.noise.position_std > 0.0) || !(screen.noise.orientation_std > 0.0)) return screen;
@@ -69,11 +71,13 @@ OutlierScreen screen_pose_outliers(std::vector<std::vector<PoseMatrix>>& inputs,
       auto& poses = inputs[k];
       std::vector<std::size_t> candidates;
       std::vector<double> d(poses.size(), 0.0);
-      for (std::size_t c = 0; c < poses.size(); ++c) {
-        if (poses[c].excluded) continue;
-        d[c] = best_distance(poses, c, screen.noise);
-        if (d[c] > threshold) candidates.push_back(c);
-      }
+      parallel_for_chunks(poses.size(), segment_detail::kPredictionsPerChunk, threads,
+                          [&](std::size_t begin, std::size_t end) {
+                            for (std::size_t c = begin; c < end; ++c)
+                              if (!poses[c].excluded) d[c] = best_distance(poses, c, screen.noise);
+                          });
+      for (std::size_t c = 0; c < poses.size(); ++c)
+        if (!poses[c].excluded && d[c] > threshold) candidates.push_back(c);
       const std::vector<std::size_t> now = confirmed(poses, candidates, screen.noise, threshold);
       for (std::size_t c : now) {
         poses[c].excluded = true;
@@ -83,7 +87,7 @@ OutlierScreen screen_pose_outliers(std::vector<std::vector<PoseMatrix>>& inputs,
     }
     if (!flagged) break;
     if (!configured) {
-      const PoseNoise again = estimate_pose_noise(inputs);
+      const PoseNoise again = estimate_pose_noise(inputs, threads);
       if (again.samples > 0) screen.noise = again;
     }
   }

@@ -34,6 +34,11 @@ enum class Neighbours {
   after,
 };
 
+/// Predictions per piece of work where a log's samples are predicted on
+/// several threads: a prediction is a few microseconds, a thread's start
+/// some tens.
+constexpr std::size_t kPredictionsPerChunk = 512;
+
 /// The error of sample `centre` of `poses`, from neighbours that are not
 /// excluded and lie within 12 samples; none when too few qualify.
 std::optional<PredictionError> prediction_error(const std::vector<PoseMatrix>& poses,

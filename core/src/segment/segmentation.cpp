@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "contactid/errors.hpp"
 #include "contactid/parallel/parallel_for.hpp"
@@ -272,7 +273,7 @@ PoseNoise noise_for(const SegmentationSetup& setup,
                     const std::vector<std::vector<PoseMatrix>>& poses, bool& estimated) {
   estimated = !setup.noise.has_value();
   if (setup.noise) return *setup.noise;
-  PoseNoise noise = estimate_pose_noise(poses);
+  PoseNoise noise = estimate_pose_noise(poses, setup.estimation.threads);
   if (noise.samples == 0)
     throw NotIdentifiable(
         "the pose noise cannot be estimated from inputs this short (each needs at least 9 "
@@ -333,6 +334,19 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
         rows_bytes += pose_rows_bytes(setup.states[s], poses[k].size());
   kept.keep = !paper && rows_bytes <= kRoundRowsBudget;
 
+  // The rounds' scores are handed to the threads the costliest first, so
+  // that the last to finish is a small one: with one input they are four
+  // pieces, c23's twice c1's (at 1 kHz 1.1-1.2 s against 0.3-0.4 s), and in
+  // index order two threads waited for c23 alone. The cost grows with a
+  // sample's rows and unknowns, as pose_rows_bytes does.
+  std::vector<std::size_t> costliest_first(poses.size() * S), cost(poses.size() * S, 0);
+  std::iota(costliest_first.begin(), costliest_first.end(), std::size_t{0});
+  for (std::size_t j = 0; j < cost.size(); ++j)
+    if (!setup.states[j % S].contacts.empty())
+      cost[j] = pose_rows_bytes(setup.states[j % S], poses[j / S].size());
+  std::stable_sort(costliest_first.begin(), costliest_first.end(),
+                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+
   std::vector<FixedValues> fixed(S);
   if (!paper) fixed = initial_globals(setup, poses, out.noise, out.proposal_support_samples, kept);
   std::vector<std::vector<std::vector<std::string>>> history;  // every round's labels
@@ -348,8 +362,8 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
     SegmentationIteration it;
     // Every input's and state's scores are independent of the others'.
     std::vector<StateScores> scored(poses.size() * S);
-    parallel_for(scored.size(), setup.estimation.threads, [&](std::size_t j) {
-      const std::size_t k = j / S, s = j % S;
+    parallel_for(scored.size(), setup.estimation.threads, [&](std::size_t q) {
+      const std::size_t j = costliest_first[q], k = j / S, s = j % S;
       const StateModel& state = setup.states[s];
       if (state.contacts.empty()) return;  // free: the reference, score 0
       if (paper) {
@@ -428,7 +442,8 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   out.converged = out.converged || paper;
   out.posterior_states = setup.network.states;
   for (std::size_t k = 0; k < chosen_scores.size(); ++k) {
-    out.posteriors.push_back(state_posteriors(chosen_scores[k], setup.network));
+    out.posteriors.push_back(state_posteriors(chosen_scores[k], setup.network,
+                                              kPosteriorStoredValues, setup.estimation.threads));
     // The loop itself runs on the likeliest sequences: moving the changes in
     // every round let the loop cycle where it had settled (1% clearance, seed
     // 116 of scripts/automatic_accuracy.py), so only the answer's move.

@@ -7,10 +7,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "contactid/parallel/parallel_for.hpp"
+
 namespace contactid {
 namespace {
 
 constexpr double kImpossible = -std::numeric_limits<double>::infinity();
+// Samples per thread below which the posteriors stay on one: a thread's
+// start costs about what a few hundred samples' marginals do.
+constexpr std::size_t kPosteriorBlocksPerThread = 2048;
 
 // log(exp(a) + exp(b)) without overflow; -inf is the identity.
 double log_add(double a, double b) {
@@ -77,7 +82,7 @@ void forward_next(std::span<const double> previous, std::span<const double> scor
 }
 
 Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network,
-                                 std::size_t max_stored) {
+                                 std::size_t max_stored, unsigned threads) {
   const std::size_t S = network.states.size();
   const auto n = static_cast<std::size_t>(scores.rows());
   if (n == 0) return {};
@@ -86,57 +91,64 @@ Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNet
   auto at = [m](std::size_t s, std::size_t k) { return s * m + k; };
   const std::size_t X = S * m;
   // alpha at sample i: log of the summed weight of the valid prefixes ending
-  // in each sub-state at i, the emission of i included. beta (of the valid
-  // suffixes after i) is kept for one sample at a time and the marginals are
-  // taken on the way back, so alpha is needed backwards, sample by sample.
-  // Kept for every sample that is n X values: 80 MB for 10 s at 1 kHz with
-  // a 0.2 s minimum run (X = 5 x 200), 4.8 GB for 10 minutes. Beyond
-  // max_stored values, alpha is kept only at every B-th sample (the
-  // checkpoints) and each block of B is computed again from its checkpoint
-  // when the backward pass reaches it: about 2 sqrt(n) X values for one more
-  // forward pass, and the same values to the bit (the same recursion from
-  // the same inputs).
+  // in each sub-state at i, the emission of i included; beta: of the valid
+  // suffixes after i. The marginals at i read both, so alpha is needed
+  // backwards, sample by sample. Kept for every sample that is n X values:
+  // 80 MB for 10 s at 1 kHz with a 0.2 s minimum run (X = 5 x 200), 4.8 GB
+  // for 10 minutes. Beyond max_stored values, alpha is kept only at every
+  // B-th sample (the checkpoints) and each block of B is computed again from
+  // its checkpoint when the backward pass reaches it: about 2 sqrt(n) X
+  // values for one more forward pass, and the same values to the bit (the
+  // same recursion from the same inputs).
+  //
+  // On several threads the blocks' marginals, most of the work (an exp per
+  // sub-state and sample), are taken in parallel: beta is first carried
+  // back over the whole log once, beside the forward pass, and kept at each
+  // block's last sample, so that every block starts from its own. Again the
+  // same recursions from the same inputs: the same values to the bit.
+  const std::size_t workers =
+      std::min<std::size_t>(resolve_threads(threads), n / kPosteriorBlocksPerThread);
   const auto root = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
-  const std::size_t block = n * X <= max_stored ? n : std::max<std::size_t>(root, 1);
+  const std::size_t block =
+      n * X <= max_stored && workers <= 1 ? n : std::max<std::size_t>(root, 1);
   const std::size_t blocks = (n + block - 1) / block;
-  std::vector<double> checkpoint(blocks * X);
-  std::vector<double> alpha(block * X, kImpossible);  // the block being read back
-  std::vector<double> row(S);
-  auto row_of = [&](std::size_t i) {
+  auto first_of = [&](std::size_t b) { return b * block; };
+  auto last_of = [&](std::size_t b) { return std::min(n, first_of(b) + block) - 1; };
+  auto row_of = [&](std::size_t i, std::vector<double>& row) {
+    row.resize(S);
     for (std::size_t s = 0; s < S; ++s)
       row[s] = scores(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(s));
     return std::span<const double>(row);
   };
-  // alpha of samples [first, last) into `alpha`, from the checkpoint of first.
-  auto forward_block = [&](std::size_t b) {
-    const std::size_t first = b * block, last = std::min(n, first + block);
+  // alpha of a block's samples into `alpha`, from its checkpoint.
+  std::vector<double> checkpoint(blocks * X);
+  auto forward_block = [&](std::size_t b, std::vector<double>& alpha, std::vector<double>& row) {
+    alpha.resize(block * X);
     std::copy_n(&checkpoint[b * X], X, alpha.begin());
-    for (std::size_t i = first + 1; i < last; ++i)
-      forward_next(std::span<const double>(&alpha[(i - 1 - first) * X], X), row_of(i), network, m,
-                   std::span<double>(&alpha[(i - first) * X], X));
+    for (std::size_t i = first_of(b) + 1; i <= last_of(b); ++i)
+      forward_next(std::span<const double>(&alpha[(i - 1 - first_of(b)) * X], X), row_of(i, row),
+                   network, m, std::span<double>(&alpha[(i - first_of(b)) * X], X));
   };
-  forward_first(row_of(0), network, m, std::span<double>(checkpoint.data(), X));
-  std::size_t loaded = blocks;  // the block whose alpha is in `alpha`
-  if (blocks == 1) {
-    forward_block(0);  // everything kept: the one forward pass
-    loaded = 0;
-  } else {
-    std::vector<double> here(checkpoint.begin(), checkpoint.begin() + X), next(X);
-    for (std::size_t i = 1; i < n; ++i) {
-      forward_next(here, row_of(i), network, m, next);
-      std::swap(here, next);
-      if (i % block == 0) std::copy(here.begin(), here.end(), &checkpoint[(i / block) * X]);
+  // beta at i from beta at i + 1.
+  auto backward_step = [&](std::size_t i, const std::vector<double>& beta,
+                           std::vector<double>& before) {
+    const auto ii = static_cast<Eigen::Index>(i + 1);
+    for (std::size_t s = 0; s < S; ++s) {
+      const double next_own = score_of(scores, ii, s, network);
+      for (std::size_t k = 0; k + 1 < m; ++k) before[at(s, k)] = next_own + beta[at(s, k + 1)];
+      double last = next_own + beta[at(s, m - 1)];  // staying
+      for (std::size_t q = 0; q < S; ++q)
+        if (q != s && network.allowed[s][q])
+          last = log_add(last,
+                         score_of(scores, ii, q, network) - network.switch_cost + beta[at(q, 0)]);
+      before[at(s, m - 1)] = last;
     }
-  }
+  };
   Eigen::MatrixXd out =
       Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(S));
-  std::vector<double> weight(S);
-  auto take_marginals = [&](std::size_t i, const std::vector<double>& beta) {
-    if (i / block != loaded) {
-      loaded = i / block;
-      forward_block(loaded);
-    }
-    const double* a = &alpha[(i - loaded * block) * X];
+  auto take_marginals = [&](std::size_t i, const double* a, const std::vector<double>& beta,
+                            std::vector<double>& weight) {
+    weight.resize(S);
     double total = kImpossible;
     for (std::size_t s = 0; s < S; ++s) {
       // log of the sum over the chain's m sub-states, shifted by their
@@ -158,24 +170,69 @@ Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNet
     for (std::size_t s = 0; s < S; ++s)
       out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(s)) = std::exp(weight[s] - total);
   };
-  // A sequence ends at the end of a chain: its last run lasts min_duration.
-  std::vector<double> beta(X, kImpossible), before(X);
-  for (std::size_t s = 0; s < S; ++s) beta[at(s, m - 1)] = 0.0;
-  take_marginals(n - 1, beta);
-  for (std::size_t i = n - 1; i-- > 0;) {
-    const auto ii = static_cast<Eigen::Index>(i + 1);
-    for (std::size_t s = 0; s < S; ++s) {
-      const double next_own = score_of(scores, ii, s, network);
-      for (std::size_t k = 0; k + 1 < m; ++k) before[at(s, k)] = next_own + beta[at(s, k + 1)];
-      double last = next_own + beta[at(s, m - 1)];  // staying
-      for (std::size_t q = 0; q < S; ++q)
-        if (q != s && network.allowed[s][q])
-          last = log_add(last,
-                         score_of(scores, ii, q, network) - network.switch_cost + beta[at(q, 0)]);
-      before[at(s, m - 1)] = last;
+  // The marginals of block b's samples, last to first, from beta at its
+  // last sample; leaves beta at its first.
+  auto block_marginals = [&](std::size_t b, std::vector<double>& beta, std::vector<double>& alpha,
+                             std::vector<double>& before, std::vector<double>& weight) {
+    before.resize(X);
+    for (std::size_t i = last_of(b) + 1; i-- > first_of(b);) {
+      if (i < last_of(b)) {
+        backward_step(i, beta, before);
+        std::swap(beta, before);
+      }
+      take_marginals(i, &alpha[(i - first_of(b)) * X], beta, weight);
     }
-    std::swap(beta, before);
-    take_marginals(i, beta);
+  };
+  // A sequence ends at the end of a chain: its last run lasts min_duration.
+  std::vector<double> terminal(X, kImpossible);
+  for (std::size_t s = 0; s < S; ++s) terminal[at(s, m - 1)] = 0.0;
+
+  std::vector<double> row;
+  forward_first(row_of(0, row), network, m, std::span<double>(checkpoint.data(), X));
+  // The forward checkpoints (and with them, on one thread, nothing else
+  // yet); on several, beta at every block's last sample beside them.
+  std::vector<double> beta_end(workers > 1 ? blocks * X : 0);
+  parallel_for(workers > 1 ? 2 : 1, static_cast<unsigned>(workers), [&](std::size_t task) {
+    std::vector<double> local_row, here(checkpoint.begin(), checkpoint.begin() + X), next(X);
+    if (task == 0) {
+      if (blocks == 1) return;  // the block's own forward pass is all of it
+      for (std::size_t i = 1; i < n; ++i) {
+        forward_next(here, row_of(i, local_row), network, m, next);
+        std::swap(here, next);
+        if (i % block == 0) std::copy(here.begin(), here.end(), &checkpoint[(i / block) * X]);
+      }
+      return;
+    }
+    std::vector<double> beta = terminal, before(X);
+    for (std::size_t b = blocks; b-- > 0;) {
+      std::copy(beta.begin(), beta.end(), &beta_end[b * X]);
+      for (std::size_t i = last_of(b); i-- > first_of(b) && b > 0;) {
+        backward_step(i, beta, before);
+        std::swap(beta, before);
+      }
+      if (b > 0) {  // to the last sample of the block before
+        backward_step(first_of(b) - 1, beta, before);
+        std::swap(beta, before);
+      }
+    }
+  });
+  if (workers > 1) {
+    parallel_for(blocks, static_cast<unsigned>(workers), [&](std::size_t b) {
+      std::vector<double> alpha, local_row, before, weight;
+      std::vector<double> beta(&beta_end[b * X], &beta_end[b * X] + X);
+      forward_block(b, alpha, local_row);
+      block_marginals(b, beta, alpha, before, weight);
+    });
+    return out;
+  }
+  std::vector<double> alpha, beta = terminal, before, weight;
+  for (std::size_t b = blocks; b-- > 0;) {
+    forward_block(b, alpha, row);
+    block_marginals(b, beta, alpha, before, weight);
+    if (b > 0) {
+      backward_step(first_of(b) - 1, beta, before);
+      std::swap(beta, before);
+    }
   }
   return out;
 }

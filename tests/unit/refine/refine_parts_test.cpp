@@ -10,6 +10,7 @@
 
 #include "contactid/segment/state_rows.hpp"
 #include "neighbour_pose.hpp"
+#include "noisy_insertion.hpp"
 #include "peg_support.hpp"
 #include "refine_problem.hpp"
 #include "refine_support.hpp"
@@ -199,6 +200,53 @@ TEST(CurvatureCovariance, CompletesTheRowsCovarianceNearUpright) {
   }
   EXPECT_GE(tested, 5);
   EXPECT_GE(near_upright, 2);  // where the first order alone falls short
+}
+
+// Each segment's samples (rows, weights, noise moments) are built in pieces
+// on several threads and taken in sample order, so the problem is the same
+// to the bit for any number, and so is the refinement. At 200 Hz the three
+// insertions' segments are 300-700 samples: two or three pieces each.
+TEST(BuildProblem, TheSameOnAnyNumberOfThreads) {
+  const sim::SimResult s = sim::simulate(noisy_insertion(2, 3, 200.0));
+  const EstimationResult start = estimate_labelled({s.trajectory}, labelled_options());
+  const std::vector<std::vector<PoseMatrix>> poses{to_matrices(s.trajectory)};
+  const PoseNoise noise = default_noise();
+  Eigen::Matrix<double, 6, 6> sigma = Eigen::Matrix<double, 6, 6>::Zero();
+  sigma.diagonal() << Eigen::Vector3d::Constant(noise.position_std * noise.position_std),
+      Eigen::Vector3d::Constant(noise.orientation_std * noise.orientation_std);
+  const PoseCovarianceAt covariance = [&](std::size_t, std::size_t) { return sigma; };
+  RefinementOptions options = refinement_options();
+  const refinement::Problem one =
+      refinement::build_problem(tangent_states(), poses, start, covariance, options);
+  ASSERT_GT(one.samples.size(), 3000u);
+  const RefinementResult refined_one = refine(tangent_states(), poses, start, noise, options);
+  ASSERT_TRUE(refined_one.identifiable) << refined_one.reason;
+  for (unsigned threads : {2u, 3u}) {
+    SCOPED_TRACE(testing::Message() << threads << " threads");
+    options.threads = threads;
+    const refinement::Problem many =
+        refinement::build_problem(tangent_states(), poses, start, covariance, options);
+    ASSERT_EQ(many.samples.size(), one.samples.size());
+    EXPECT_EQ(many.boundary_samples_left_out, one.boundary_samples_left_out);
+    for (std::size_t k = 0; k < one.samples.size(); ++k) {
+      const refinement::SampleRows &a = one.samples[k], &b = many.samples[k];
+      ASSERT_TRUE(a.A == b.A && a.b == b.b && a.Z == b.Z && a.curvature == b.curvature)
+          << "sample " << k;
+      for (std::size_t j = 0; j < 6; ++j)
+        ASSERT_TRUE(a.dA[j] == b.dA[j] && a.db[j] == b.db[j]) << "sample " << k << ", axis " << j;
+      ASSERT_EQ(a.y.size(), b.y.size());
+      for (std::size_t c = 0; c < a.y.size(); ++c)
+        ASSERT_TRUE(a.y[c].kind == b.y[c].kind && a.y[c].block == b.y[c].block &&
+                    a.y[c].centre == b.y[c].centre && a.y[c].radius == b.y[c].radius);
+    }
+    const RefinementResult refined = refine(tangent_states(), poses, start, noise, options);
+    EXPECT_EQ(refined.iterations, refined_one.iterations);
+    EXPECT_EQ(refined.chi2, refined_one.chi2);
+    for (const auto& [name, p] : refined_one.parameters) {
+      EXPECT_EQ(refined.parameters.at(name).value, p.value) << name;
+      EXPECT_EQ(refined.parameters.at(name).std, p.std) << name;
+    }
+  }
 }
 
 }  // namespace

@@ -38,6 +38,28 @@ TEST(PoseNoise, ExactPosesGiveAlmostNothing) {
   EXPECT_LT(n.orientation_std, 1e-5);
 }
 
+// The samples are predicted in pieces on several threads; the errors are
+// gathered in sample order, so the estimate is the same to the bit. A 1 kHz
+// insertion (10,001 samples, some excluded) is some twenty pieces.
+TEST(PoseNoise, TheSameOnAnyNumberOfThreads) {
+  sim::SimConfig c;
+  c.position_noise = 5e-5;
+  c.orientation_noise = 0.05 * sim::kDeg;
+  c.rate = 1000.0;
+  std::vector<std::vector<PoseMatrix>> inputs{to_matrices(sim::simulate(c).trajectory)};
+  c.rate = 50.0;
+  inputs.push_back(to_matrices(sim::simulate(c).trajectory));
+  for (std::size_t i = 0; i < inputs[0].size(); i += 97) inputs[0][i].excluded = true;
+  const PoseNoise one = estimate_pose_noise(inputs, 1);
+  ASSERT_GT(one.samples, 10000u);
+  for (unsigned threads : {2u, 3u, 0u}) {
+    const PoseNoise many = estimate_pose_noise(inputs, threads);
+    EXPECT_EQ(many.position_std, one.position_std) << threads << " threads";
+    EXPECT_EQ(many.orientation_std, one.orientation_std) << threads << " threads";
+    EXPECT_EQ(many.samples, one.samples) << threads << " threads";
+  }
+}
+
 TEST(PoseNoise, TooShortInputsGiveNoEstimate) {
   std::vector<PoseMatrix> few(8);
   for (std::size_t i = 0; i < few.size(); ++i) few[i].t = static_cast<double>(i);

@@ -125,6 +125,32 @@ TEST(PoseOutliers, ConfiguredNoiseIsUsed) {
   EXPECT_EQ(s.noise.position_std, 5e-3);
 }
 
+// The samples are judged in pieces on several threads and the candidates
+// taken in sample order: the same flags, distances and noise to the bit. A
+// three-insertion log at 200 Hz with 1% of its samples moved is a dozen
+// pieces, and its glitches lie in several of them.
+TEST(PoseOutliers, TheSameOnAnyNumberOfThreads) {
+  const auto clean = simulated(noisy_insertion(3, 3, 200.0));
+  auto glitched = clean;
+  const std::set<std::size_t> moved = jump(glitched[0], glitched[0].size() / 100, 0.005, 3);
+  auto one_poses = glitched;
+  const OutlierScreen one = screen_pose_outliers(one_poses, std::nullopt, kThreshold, 1);
+  ASSERT_EQ(flagged(one), moved);
+  for (unsigned threads : {2u, 3u}) {
+    auto poses = glitched;
+    const OutlierScreen many = screen_pose_outliers(poses, std::nullopt, kThreshold, threads);
+    ASSERT_EQ(many.outliers.size(), one.outliers.size()) << threads << " threads";
+    for (std::size_t k = 0; k < one.outliers.size(); ++k) {
+      EXPECT_EQ(many.outliers[k].sample, one.outliers[k].sample) << threads << " threads";
+      EXPECT_EQ(many.outliers[k].distance, one.outliers[k].distance) << threads << " threads";
+    }
+    EXPECT_EQ(many.noise.position_std, one.noise.position_std) << threads << " threads";
+    EXPECT_EQ(many.noise.orientation_std, one.noise.orientation_std) << threads << " threads";
+    for (std::size_t i = 0; i < poses[0].size(); ++i)
+      ASSERT_EQ(poses[0][i].excluded, one_poses[0][i].excluded) << i << ", " << threads;
+  }
+}
+
 TEST(PoseOutliers, ThresholdZeroAndExactDataFlagNothing) {
   auto poses = simulated(noisy_insertion(6));
   jump(poses[0], 3, 0.005, 6);

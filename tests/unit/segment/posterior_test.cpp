@@ -167,5 +167,28 @@ TEST(StatePosteriors, CheckpointedForwardValuesGiveTheSameResultToTheBit) {
             1e-12);
 }
 
+// On several threads beta is carried back once over the whole log and each
+// block's marginals are taken from its own end: the same posteriors to the
+// bit, kept or checkpointed, for lengths the blocks divide and lengths they
+// do not, and at 1 kHz's chains (min_duration 200). Below 2,048 samples per
+// thread it stays on one.
+TEST(StatePosteriors, TheSameToTheBitOnAnyNumberOfThreads) {
+  for (std::size_t min_duration : {1u, 9u, 200u})
+    for (std::size_t n : {3000u, 4096u, 12345u}) {
+      const Eigen::MatrixXd scores = random_scores(n, static_cast<unsigned>(n + min_duration));
+      const DecoderNetwork net = network(min_duration, 1.0, 2.0);
+      const Eigen::MatrixXd one = state_posteriors(scores, net);
+      for (unsigned threads : {2u, 3u})
+        for (std::size_t stored : {kPosteriorStoredValues, std::size_t{1}}) {
+          const Eigen::MatrixXd many = state_posteriors(scores, net, stored, threads);
+          ASSERT_EQ(many.rows(), one.rows());
+          EXPECT_TRUE((many.array() == one.array()).all())
+              << "min_duration " << min_duration << ", " << n << " samples, " << threads
+              << " threads, stored " << stored << ": largest difference "
+              << (many - one).cwiseAbs().maxCoeff();
+        }
+    }
+}
+
 }  // namespace
 }  // namespace contactid

@@ -23,4 +23,11 @@ unsigned resolve_threads(unsigned requested);
 void parallel_for(std::size_t count, unsigned threads,
                   const std::function<void(std::size_t)>& work);
 
+/// parallel_for over [0, count) in pieces of `chunk` consecutive indices
+/// (the last one shorter): work(begin, end) for each piece, so that work on
+/// single indices too small to hand to a thread one at a time can keep its
+/// scratch buffers for a piece. The same contract as parallel_for.
+void parallel_for_chunks(std::size_t count, std::size_t chunk, unsigned threads,
+                         const std::function<void(std::size_t, std::size_t)>& work);
+
 }  // namespace contactid

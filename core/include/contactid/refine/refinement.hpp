@@ -95,6 +95,12 @@ struct RefinementOptions {
   /// are zero whatever this says.
   std::array<double, 4> initial_tilt{};
   double max_tilt_std = 0.01745;  ///< radians (1 degree)
+  /// Threads that build the samples' rows, weights and moments (0: every
+  /// core; resolve_threads). The result is the same for any number; with
+  /// more than one, the noise covariance callback (PoseCovarianceAt) is
+  /// called from several threads at once. The solve itself runs on one:
+  /// Ceres' threaded evaluation sums the cost in thread order.
+  unsigned threads = 1;
 };
 
 struct RefinedParameter {

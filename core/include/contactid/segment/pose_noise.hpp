@@ -26,6 +26,9 @@ struct PoseNoise {
 /// samples (PoseMatrix::excluded) are neither judged nor used as neighbours;
 /// samples without 4 usable neighbours on each side within 12 samples are
 /// skipped; returns samples = 0 and zero stds when no sample qualifies.
-PoseNoise estimate_pose_noise(std::span<const std::vector<PoseMatrix>> inputs);
+/// The samples are predicted on `threads` threads (0: every core), with the
+/// same result for any number.
+PoseNoise estimate_pose_noise(std::span<const std::vector<PoseMatrix>> inputs,
+                              unsigned threads = 1);
 
 }  // namespace contactid

@@ -41,7 +41,10 @@ struct OutlierScreen {
 /// samples flagged so far. For clean data with the right noise, a threshold
 /// of 8 flags a sample with probability about 1e-11 (chi-square, 6 dof).
 /// threshold = 0 flags nothing. Inputs too short to predict are left alone.
+/// The samples are judged on `threads` threads (0: every core), with the
+/// same result for any number.
 OutlierScreen screen_pose_outliers(std::vector<std::vector<PoseMatrix>>& inputs,
-                                   const std::optional<PoseNoise>& configured, double threshold);
+                                   const std::optional<PoseNoise>& configured, double threshold,
+                                   unsigned threads = 1);
 
 }  // namespace contactid

@@ -60,10 +60,12 @@ std::vector<std::size_t> decode_states(const Eigen::MatrixXd& scores,
 /// states x min_duration) are kept while they number at most `max_stored`;
 /// beyond that only sqrt(samples) checkpoints are, and the blocks between
 /// them are computed again on the way back (one more forward pass), with the
-/// same result to the bit.
+/// same result to the bit. On `threads` threads (0: every core) the blocks'
+/// marginals are taken in parallel, with the same result to the bit.
 inline constexpr std::size_t kPosteriorStoredValues = std::size_t{1} << 22;  // 32 MB
 Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNetwork& network,
-                                 std::size_t max_stored = kPosteriorStoredValues);
+                                 std::size_t max_stored = kPosteriorStoredValues,
+                                 unsigned threads = 1);
 
 /// The forward recursion of state_posteriors, one sample at a time, shared
 /// with the streaming filter (stream/forward_filter.hpp). The expanded chain

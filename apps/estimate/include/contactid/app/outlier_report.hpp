@@ -17,8 +17,10 @@ namespace contactid::app {
 /// task's noise (or the data's) and estimation.outlier_threshold; warns on
 /// `warnings` naming the first few flagged lines, and more loudly when so
 /// many are flagged that the noise model, not the data, is the likelier fault.
+/// On `threads` threads (0: every core); the same result for any number.
 OutlierScreen screen_inputs(const TaskConfig& task, const std::vector<Trajectory>& inputs,
-                            std::vector<std::vector<PoseMatrix>>& poses, std::ostream& warnings);
+                            std::vector<std::vector<PoseMatrix>>& poses, std::ostream& warnings,
+                            unsigned threads = 1);
 
 /// {"threshold", "screened_samples", "count", "noise": {position_std,
 /// orientation_std, estimated}, "samples": [{"input", "sample", "line", "t",
