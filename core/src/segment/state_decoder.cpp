@@ -15,7 +15,7 @@ namespace {
 constexpr double kImpossible = -std::numeric_limits<double>::infinity();
 // Samples per thread below which the posteriors stay on one: a thread's
 // start costs about what a few hundred samples' marginals do.
-constexpr std::size_t kPosteriorBlocksPerThread = 2048;
+constexpr std::size_t kPosteriorSamplesPerThread = 2048;
 
 // log(exp(a) + exp(b)) without overflow; -inf is the identity.
 double log_add(double a, double b) {
@@ -107,7 +107,7 @@ Eigen::MatrixXd state_posteriors(const Eigen::MatrixXd& scores, const DecoderNet
   // block's last sample, so that every block starts from its own. Again the
   // same recursions from the same inputs: the same values to the bit.
   const std::size_t workers =
-      std::min<std::size_t>(resolve_threads(threads), n / kPosteriorBlocksPerThread);
+      std::min<std::size_t>(resolve_threads(threads), n / kPosteriorSamplesPerThread);
   const auto root = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
   const std::size_t block =
       n * X <= max_stored && workers <= 1 ? n : std::max<std::size_t>(root, 1);
