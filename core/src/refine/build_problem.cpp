@@ -6,7 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "contactid/parallel/parallel_for.hpp"
+#include "contactid/parallel/ordered_sum.hpp"
 #include "contactid/segment/state_rows.hpp"
 #include "exact_sample.hpp"
 #include "neighbour_pose.hpp"
@@ -246,10 +246,6 @@ Eigen::MatrixXd curvature_covariance(const StateModel& state, const StateColumns
 
 namespace {
 
-// Samples per piece of work when a segment's samples are built in parallel:
-// enough that a piece outweighs handing it to a thread.
-constexpr std::size_t kSamplesPerChunk = 256;
-
 // Sample i of `input` as rows of `state` in the segment whose unknowns are
 // `y` (y_start their start values): nothing where the state has no rows
 // there or the weights' pose or moments are undefined. `noise_seen` is set
@@ -411,25 +407,25 @@ Problem build_problem(const std::vector<StateModel>& states,
       const auto [first, last] = samples_within_margin(seg, input, options.boundary_margin);
       problem.boundary_samples_left_out += seg.size() - (last + 1 - first);
       // Each sample's rows, weights and moments depend on its poses alone:
-      // built in parallel (chunks of samples, each with its own scratch)
-      // and taken in sample order, the same for any number of threads.
-      const std::size_t count = last >= first ? last + 1 - first : 0;
-      std::vector<std::optional<SampleRows>> built(count);
-      std::vector<unsigned char> noisy(count, 0);
-      parallel_for_chunks(
-          count, kSamplesPerChunk, options.threads, [&](std::size_t begin, std::size_t end) {
+      // built in parallel and appended in sample order, the same for any
+      // number of threads.
+      struct Built {
+        std::optional<SampleRows> rows;
+        bool noise_seen = false;
+      };
+      ordered_sum<Built>(
+          last >= first ? last + 1 - first : 0, options.threads,
+          [&](std::size_t j) {
+            Built b;
             std::vector<ContactRows> scratch;
-            for (std::size_t j = begin; j < end; ++j) {
-              bool noise_seen = false;
-              built[j] = sample_rows(state, columns, input, first + j, seg.input, y, y_start, noise,
-                                     tilt, tilt_block, scratch, noise_seen);
-              noisy[j] = noise_seen;
-            }
+            b.rows = sample_rows(state, columns, input, first + j, seg.input, y, y_start, noise,
+                                 tilt, tilt_block, scratch, b.noise_seen);
+            return b;
+          },
+          [&](Built& b) {
+            any_noise = any_noise || b.noise_seen;
+            if (b.rows) problem.samples.push_back(std::move(*b.rows));
           });
-      for (std::size_t j = 0; j < count; ++j) {
-        any_noise = any_noise || noisy[j];
-        if (built[j]) problem.samples.push_back(std::move(*built[j]));
-      }
     }
   }
   for (const ExactSample& e : problem.exact) any_noise = any_noise || !e.factor.isZero(0.0);

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <optional>
 
-#include "contactid/parallel/parallel_for.hpp"
+#include "contactid/parallel/ordered_sum.hpp"
 #include "pose_prediction.hpp"
 
 namespace contactid {
@@ -23,22 +23,23 @@ PoseNoise estimate_pose_noise(std::span<const std::vector<PoseMatrix>> inputs, u
   std::vector<double> position_errors, orientation_errors;
   PoseNoise noise;
   for (const auto& poses : inputs) {
-    std::vector<std::optional<segment_detail::PredictionError>> errors(poses.size());
-    parallel_for_chunks(poses.size(), segment_detail::kPredictionsPerChunk, threads,
-                        [&](std::size_t begin, std::size_t end) {
-                          for (std::size_t c = begin; c < end; ++c)
-                            if (!poses[c].excluded)
-                              errors[c] = segment_detail::prediction_error(
-                                  poses, c, segment_detail::Neighbours::symmetric);
-                        });
-    for (const auto& e : errors) {
-      if (!e) continue;
-      for (int a = 0; a < 3; ++a) {
-        position_errors.push_back(std::abs(e->position(a)));
-        orientation_errors.push_back(std::abs(e->orientation(a)));
-      }
-      ++noise.samples;
-    }
+    using Error = std::optional<segment_detail::PredictionError>;
+    ordered_sum<Error>(
+        poses.size(), threads,
+        [&](std::size_t c) {
+          return poses[c].excluded ? Error()
+                                   : segment_detail::prediction_error(
+                                         poses, c, segment_detail::Neighbours::symmetric);
+        },
+        [&](const Error& e) {
+          if (!e) return;
+          for (int a = 0; a < 3; ++a) {
+            position_errors.push_back(std::abs(e->position(a)));
+            orientation_errors.push_back(std::abs(e->orientation(a)));
+          }
+          ++noise.samples;
+        },
+        kOrderedBatch, segment_detail::kPredictionsPerChunk);
   }
   noise.position_std = robust_std(position_errors);
   noise.orientation_std = robust_std(orientation_errors);
