@@ -49,6 +49,29 @@ TEST(SimConfigCheck, EachBadValueIsNamed) {
   }
 }
 
+// The table both the check and the JSON read: every entry a distinct member,
+// named when it is not finite, and written to the JSON with its value.
+TEST(SimConfigCheck, EveryRealSettingIsCheckedAndWrittenUnderItsName) {
+  const auto settings = real_settings();
+  ASSERT_GE(settings.size(), 40u);
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      EXPECT_NE(std::string(settings[i].name), settings[j].name);
+      EXPECT_NE(settings[i].member, settings[j].member) << settings[i].name;
+    }
+    SimConfig c;
+    c.*settings[i].member = std::numeric_limits<double>::infinity();
+    const auto errors = config_errors(c);
+    ASSERT_FALSE(errors.empty()) << settings[i].name;
+    EXPECT_EQ(errors.front(), std::string(settings[i].name) + ": inf must be a finite number");
+
+    SimConfig marked;
+    marked.*settings[i].member = 1234.5 + static_cast<double>(i);
+    EXPECT_EQ(config_to_json(marked).at(settings[i].name).get<double>(),
+              1234.5 + static_cast<double>(i));
+  }
+}
+
 TEST(SimConfigCheck, AllViolationsAreReportedAtOnceAndSimulateThrows) {
   SimConfig c;
   c.rate = -1.0;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,16 @@ double max_rim_slip(const SimConfig& config);
 
 /// All violated rules, one message each ("rate: 0 must be in (0, 10000] Hz"),
 /// empty when the config is usable. Checks every setting in one pass.
+/// A real-valued setting by the name the errors and the truth JSON give it.
+struct RealSetting {
+  const char* name;
+  double SimConfig::*member;
+};
+
+/// Every double of SimConfig, once: config_errors checks each is finite and
+/// config_to_json writes each, so that a new setting is listed in one place.
+std::span<const RealSetting> real_settings();
+
 std::vector<std::string> config_errors(const SimConfig& config);
 
 /// \throw contactid::ConfigError(source, 0, all messages joined by "; ") when
