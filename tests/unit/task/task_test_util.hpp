@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <fstream>
 #include <optional>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -89,6 +90,25 @@ inline std::size_t problem_count(const std::string& message) {
   if (colon == std::string::npos) return 1;
   const std::size_t start = message.rfind(' ', colon - 1) + 1;
   return std::stoul(message.substr(start, colon - start));
+}
+
+/// A line of the example file made bad, and what its message must say: the
+/// parameter of the suite TaskBadLine, instantiated by each block's tests.
+struct BadLine {
+  const char* original;  // a line of the example file
+  const char* changed;   // the same line with a bad value
+  const char* reason;    // what the message must say, after "file:line: "
+};
+
+/// The parameter as ctest lists it: the changed line, not the struct's bytes
+/// (its pointers differ from run to run).
+inline void PrintTo(const BadLine& c, std::ostream* out) { *out << c.changed; }
+
+class TaskBadLine : public testing::TestWithParam<BadLine> {};
+
+/// Stable, readable test names (the default prints the struct's bytes).
+inline std::string bad_line_name(const testing::TestParamInfo<BadLine>& info) {
+  return "case" + std::to_string(info.index);
 }
 
 }  // namespace contactid::test

@@ -77,79 +77,64 @@ TEST(TaskRefinement, YamlSpellingsOfTrueAndFalseAreAccepted) {
   }
 }
 
-struct BadValue {
-  const char* original;  // a line of the example's refinement block
-  const char* changed;   // the same line made bad
-  const char* reason;    // what the message must say, after "file:line: "
-};
+using test::BadLine;
+using test::TaskBadLine;
 
-// The test's name in ctest: the changed line, not the struct's bytes (its
-// pointers differ from run to run).
-void PrintTo(const BadValue& c, std::ostream* out) { *out << c.changed; }
-
-class TaskRefinementBadValue : public testing::TestWithParam<BadValue> {};
-
-TEST_P(TaskRefinementBadValue, IsReportedAtItsLine) {
-  const BadValue& c = GetParam();
-  EXPECT_ONLY_PROBLEM_AT(replaced(example_text(), c.original, c.changed), c.changed, c.reason);
-}
-
+// The test itself is in test_task_settings.cpp.
 INSTANTIATE_TEST_SUITE_P(
-    Cases, TaskRefinementBadValue,
+    Refinement, TaskBadLine,
     testing::Values(
-        BadValue{kEnabled, "    enabled: yes",
-                 "estimation.refinement.enabled: expected true or false, got 'yes'"},
-        BadValue{kEnabled, "    enabled: 1",
-                 "estimation.refinement.enabled: expected true or false, got '1'"},
-        BadValue{kEnabled, "    enabled: [true]",
-                 "estimation.refinement.enabled: expected true or false, got a list"},
-        BadValue{kHuber, "    huber_scale: -0.5",
-                 "estimation.refinement.huber_scale: must be at least 0 (0: plain least "
-                 "squares) (got -0.5)"},
-        BadValue{kHuber, "    huber_scale: .nan",
-                 "estimation.refinement.huber_scale: expected a finite number"},
-        BadValue{kHuber, "    huber_scale: wide",
-                 "estimation.refinement.huber_scale: expected a finite number, got 'wide'"},
-        BadValue{kIterations, "    max_iterations: 0",
-                 "estimation.refinement.max_iterations: must be at least 1 (got 0)"},
-        BadValue{kIterations, "    max_iterations: 2.5",
-                 "estimation.refinement.max_iterations: expected an integer, got '2.5'"},
-        BadValue{kIterations, "    max_iterations: 3000000000",
-                 "estimation.refinement.max_iterations: must be at most 2147483647"},
-        BadValue{kIterations, "    max_iteration: 100",
-                 "estimation.refinement.max_iteration: unknown key 'max_iteration'; did you mean "
-                 "'max_iterations'? (allowed: enabled, huber_scale, max_iterations, "
-                 "misfit_limit, instruments, exact_conditions, grasp_tilt, environment_tilt, "
-                 "tilt_pivot, "
-                 "tilt_search_deg, tilt_search_step_deg, boundary_margin_seconds)"},
-        BadValue{kMargin, "    boundary_margin_seconds: -0.1",
-                 "estimation.refinement.boundary_margin_seconds: must be from 0 (no margin) to "
-                 "60 seconds (got -0.1)"},
-        BadValue{kMargin, "    boundary_margin_seconds: .inf",
-                 "estimation.refinement.boundary_margin_seconds: expected a finite number"},
-        BadValue{kSearch, "    tilt_search_deg: 12",
-                 "estimation.refinement.tilt_search_deg: must be from 0 (no search) to 10 "
-                 "degrees (got 12)"},
-        BadValue{kSearchStep, "    tilt_search_step_deg: 0",
-                 "estimation.refinement.tilt_search_step_deg: must be from 0.05 to 10 degrees "
-                 "(got 0)"},
-        BadValue{kMisfit, "    misfit_limit: 1.0",
-                 "estimation.refinement.misfit_limit: must be above 1 (chi2/dof is 1 when the "
-                 "noise model holds) (got 1)"},
-        BadValue{kPivot, "    tilt_pivot: [hole_center_x, hole_center_y]",
-                 "estimation.refinement.tilt_pivot: expected the names of 3 parameters (the "
-                 "pivot's x, y and z), not 2"},
-        BadValue{kPivot, "    tilt_pivot: [hole_center_x, hole_center_y, table_height]",
-                 "estimation.refinement.tilt_pivot: unknown parameter 'table_height'; declared "
-                 "under parameters: peg_radius, peg_length, surface_height, hole_center_x, "
-                 "hole_center_y, hole_radius"},
-        BadValue{kGraspTilt, "    grasp_tilt: sometimes", "estimation.refinement.grasp_tilt"},
-        BadValue{kExact, "    exact_conditions: 1.5", "estimation.refinement.exact_conditions"},
-        BadValue{kIterations, "    solver: dense",
-                 "estimation.refinement.solver: unknown key 'solver'"}),
-    [](const testing::TestParamInfo<BadValue>& info) {
-      return "case" + std::to_string(info.index);
-    });
+        BadLine{kEnabled, "    enabled: yes",
+                "estimation.refinement.enabled: expected true or false, got 'yes'"},
+        BadLine{kEnabled, "    enabled: 1",
+                "estimation.refinement.enabled: expected true or false, got '1'"},
+        BadLine{kEnabled, "    enabled: [true]",
+                "estimation.refinement.enabled: expected true or false, got a list"},
+        BadLine{kHuber, "    huber_scale: -0.5",
+                "estimation.refinement.huber_scale: must be at least 0 (0: plain least "
+                "squares) (got -0.5)"},
+        BadLine{kHuber, "    huber_scale: .nan",
+                "estimation.refinement.huber_scale: expected a finite number"},
+        BadLine{kHuber, "    huber_scale: wide",
+                "estimation.refinement.huber_scale: expected a finite number, got 'wide'"},
+        BadLine{kIterations, "    max_iterations: 0",
+                "estimation.refinement.max_iterations: must be at least 1 (got 0)"},
+        BadLine{kIterations, "    max_iterations: 2.5",
+                "estimation.refinement.max_iterations: expected an integer, got '2.5'"},
+        BadLine{kIterations, "    max_iterations: 3000000000",
+                "estimation.refinement.max_iterations: must be at most 2147483647"},
+        BadLine{kIterations, "    max_iteration: 100",
+                "estimation.refinement.max_iteration: unknown key 'max_iteration'; did you mean "
+                "'max_iterations'? (allowed: enabled, huber_scale, max_iterations, "
+                "misfit_limit, instruments, exact_conditions, grasp_tilt, environment_tilt, "
+                "tilt_pivot, "
+                "tilt_search_deg, tilt_search_step_deg, boundary_margin_seconds)"},
+        BadLine{kMargin, "    boundary_margin_seconds: -0.1",
+                "estimation.refinement.boundary_margin_seconds: must be from 0 (no margin) to "
+                "60 seconds (got -0.1)"},
+        BadLine{kMargin, "    boundary_margin_seconds: .inf",
+                "estimation.refinement.boundary_margin_seconds: expected a finite number"},
+        BadLine{kSearch, "    tilt_search_deg: 12",
+                "estimation.refinement.tilt_search_deg: must be from 0 (no search) to 10 "
+                "degrees (got 12)"},
+        BadLine{kSearchStep, "    tilt_search_step_deg: 0",
+                "estimation.refinement.tilt_search_step_deg: must be from 0.05 to 10 degrees "
+                "(got 0)"},
+        BadLine{kMisfit, "    misfit_limit: 1.0",
+                "estimation.refinement.misfit_limit: must be above 1 (chi2/dof is 1 when the "
+                "noise model holds) (got 1)"},
+        BadLine{kPivot, "    tilt_pivot: [hole_center_x, hole_center_y]",
+                "estimation.refinement.tilt_pivot: expected the names of 3 parameters (the "
+                "pivot's x, y and z), not 2"},
+        BadLine{kPivot, "    tilt_pivot: [hole_center_x, hole_center_y, table_height]",
+                "estimation.refinement.tilt_pivot: unknown parameter 'table_height'; declared "
+                "under parameters: peg_radius, peg_length, surface_height, hole_center_x, "
+                "hole_center_y, hole_radius"},
+        BadLine{kGraspTilt, "    grasp_tilt: sometimes", "estimation.refinement.grasp_tilt"},
+        BadLine{kExact, "    exact_conditions: 1.5", "estimation.refinement.exact_conditions"},
+        BadLine{kIterations, "    solver: dense",
+                "estimation.refinement.solver: unknown key 'solver'"}),
+    test::bad_line_name);
 
 TEST(TaskRefinement, ABlockThatIsNotAMapping) {
   const std::string text = without_refinement_block() + "  refinement: on\n";
