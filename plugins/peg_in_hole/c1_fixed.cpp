@@ -16,10 +16,7 @@ const CoordinateInfo kCoordinates[] = {{"u", Side::object, CoordinateKind::tange
                                        {"y", Side::environment, CoordinateKind::tangential}};
 const char* const kDerived[] = {kPegRadius};
 
-// The exact condition holds whatever the motion (exact_conditions.hpp).
-const char* const kExactParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
-
-class C1Fixed final : public ContactModel {
+class C1Fixed final : public PegContact<C1Fixed, c1_exact> {
  public:
   static const PluginDescriptor& static_descriptor() {
     static const PluginDescriptor d =
@@ -28,13 +25,8 @@ class C1Fixed final : public ContactModel {
             .parameters(kParameters)
             .coordinates(kCoordinates)
             .derived(kDerived)
-            .exact_condition(kExactParameters, 1);
+            .exact_condition(kC1ExactParameters, 1);
     return d;
-  }
-  const PluginDescriptor& descriptor() const override { return static_descriptor(); }
-  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
-                      std::span<double> residuals) const override {
-    return c1_exact(pose, parameters, residuals);
   }
 
   bool describe(const PoseView&, const ContactPointAffine& out) const override {

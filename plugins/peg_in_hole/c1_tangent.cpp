@@ -12,10 +12,7 @@ const char* const kParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
 const CoordinateInfo kCoordinates[] = {{"x", Side::environment, CoordinateKind::tangential},
                                        {"y", Side::environment, CoordinateKind::tangential}};
 
-// The exact condition holds whatever the motion (exact_conditions.hpp).
-const char* const kExactParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
-
-class C1Tangent final : public ContactModel {
+class C1Tangent final : public PegContact<C1Tangent, c1_exact> {
  public:
   static const PluginDescriptor& static_descriptor() {
     static const PluginDescriptor d =
@@ -23,13 +20,8 @@ class C1Tangent final : public ContactModel {
                                "peg tip rim on the surface, contact at the lowest rim point")
             .parameters(kParameters)
             .coordinates(kCoordinates)
-            .exact_condition(kExactParameters, 1);
+            .exact_condition(kC1ExactParameters, 1);
     return d;
-  }
-  const PluginDescriptor& descriptor() const override { return static_descriptor(); }
-  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
-                      std::span<double> residuals) const override {
-    return c1_exact(pose, parameters, residuals);
   }
 
   bool describe(const PoseView& pose, const ContactPointAffine& out) const override {

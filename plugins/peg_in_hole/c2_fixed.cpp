@@ -16,11 +16,7 @@ const CoordinateInfo kCoordinates[] = {{"u", Side::object, CoordinateKind::tange
                                        {"y", Side::environment, CoordinateKind::tangential}};
 const char* const kDerived[] = {kPegRadius};
 
-// The exact condition holds whatever the motion (exact_conditions.hpp).
-const char* const kExactParameters[] = {kPegRadius, kSurfaceHeight, kHoleCenterX, kHoleCenterY,
-                                        kHoleRadius};
-
-class C2Fixed final : public ContactModel {
+class C2Fixed final : public PegContact<C2Fixed, c2_exact> {
  public:
   static const PluginDescriptor& static_descriptor() {
     static const PluginDescriptor d =
@@ -29,13 +25,8 @@ class C2Fixed final : public ContactModel {
             .coordinates(kCoordinates)
             .derived(kDerived)
             .point_label("rim")
-            .exact_condition(kExactParameters, 1);
+            .exact_condition(kC2ExactParameters, 1);
     return d;
-  }
-  const PluginDescriptor& descriptor() const override { return static_descriptor(); }
-  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
-                      std::span<double> residuals) const override {
-    return c2_exact(pose, parameters, residuals);
   }
 
   bool describe(const PoseView&, const ContactPointAffine& out) const override {

@@ -14,11 +14,7 @@ const CoordinateInfo kCoordinates[] = {{"w", Side::object, CoordinateKind::axial
                                        {"x", Side::environment, CoordinateKind::tangential},
                                        {"y", Side::environment, CoordinateKind::tangential}};
 
-// The exact condition holds whatever the motion (exact_conditions.hpp).
-const char* const kExactParameters[] = {kPegRadius, kSurfaceHeight, kHoleCenterX, kHoleCenterY,
-                                        kHoleRadius};
-
-class C2Tangent final : public ContactModel {
+class C2Tangent final : public PegContact<C2Tangent, c2_exact> {
  public:
   static const PluginDescriptor& static_descriptor() {
     static const PluginDescriptor d =
@@ -27,13 +23,8 @@ class C2Tangent final : public ContactModel {
             .parameters(kParameters)
             .coordinates(kCoordinates)
             .point_label("rim")
-            .exact_condition(kExactParameters, 1);
+            .exact_condition(kC2ExactParameters, 1);
     return d;
-  }
-  const PluginDescriptor& descriptor() const override { return static_descriptor(); }
-  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
-                      std::span<double> residuals) const override {
-    return c2_exact(pose, parameters, residuals);
   }
 
   bool describe(const PoseView& pose, const ContactPointAffine& out) const override {

@@ -13,11 +13,7 @@ const CoordinateInfo kCoordinates[] = {{"x", Side::environment, CoordinateKind::
                                        {"y", Side::environment, CoordinateKind::tangential},
                                        {"z", Side::environment, CoordinateKind::axial}};
 
-// The exact condition holds whatever the motion (exact_conditions.hpp).
-const char* const kExactParameters[] = {kPegRadius, kPegLength, kHoleCenterX, kHoleCenterY,
-                                        kHoleRadius};
-
-class C3Tangent final : public ContactModel {
+class C3Tangent final : public PegContact<C3Tangent, c3_exact> {
  public:
   static const PluginDescriptor& static_descriptor() {
     static const PluginDescriptor d =
@@ -25,13 +21,8 @@ class C3Tangent final : public ContactModel {
             .parameters(kParameters)
             .coordinates(kCoordinates)
             .point_label("rim")
-            .exact_condition(kExactParameters, 1);
+            .exact_condition(kC3ExactParameters, 1);
     return d;
-  }
-  const PluginDescriptor& descriptor() const override { return static_descriptor(); }
-  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
-                      std::span<double> residuals) const override {
-    return c3_exact(pose, parameters, residuals);
   }
 
   bool describe(const PoseView& pose, const ContactPointAffine& out) const override {

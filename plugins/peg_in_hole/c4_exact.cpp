@@ -19,26 +19,17 @@
 namespace contactid::peg {
 namespace {
 
-const char* const kExactParameters[] = {kPegRadius,   kPegLength,   kSurfaceHeight,
-                                        kHoleCenterX, kHoleCenterY, kHoleRadius};
-
-class C4Exact final : public ContactModel {
+class C4Exact final : public PegContact<C4Exact, c4_exact> {
  public:
   static const PluginDescriptor& static_descriptor() {
     static const PluginDescriptor d =
         sdk::ContactDescriptor("c4_exact",
                                "peg tip rim on the hole rim (exact condition only, no rows)")
-            .exact_condition(kExactParameters, 1);
+            .exact_condition(kC4ExactParameters, 1);
     return d;
   }
-  const PluginDescriptor& descriptor() const override { return static_descriptor(); }
 
   bool describe(const PoseView&, const ContactPointAffine&) const override { return false; }
-
-  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
-                      std::span<double> residuals) const override {
-    return c4_exact(pose, parameters, residuals);
-  }
 };
 
 }  // namespace

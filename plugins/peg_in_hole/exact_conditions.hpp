@@ -157,4 +157,28 @@ inline bool c4_exact(const PoseView& pose, std::span<const double> parameters,
   return true;
 }
 
+/// The parameters each condition reads, in its argument order: what a
+/// contact declares with .exact_condition(kC2ExactParameters, 1).
+inline const char* const kC1ExactParameters[] = {kPegRadius, kPegLength, kSurfaceHeight};
+inline const char* const kC2ExactParameters[] = {kPegRadius, kSurfaceHeight, kHoleCenterX,
+                                                 kHoleCenterY, kHoleRadius};
+inline const char* const kC3ExactParameters[] = {kPegRadius, kPegLength, kHoleCenterX, kHoleCenterY,
+                                                 kHoleRadius};
+inline const char* const kC4ExactParameters[] = {kPegRadius,   kPegLength,   kSurfaceHeight,
+                                                 kHoleCenterX, kHoleCenterY, kHoleRadius};
+
+/// What every peg contact shares: its descriptor from Model::static_descriptor()
+/// (which the export macro reads too) and its exact condition, so that a
+/// contact's file holds its descriptor and its rows.
+template <class Model,
+          bool (*condition)(const PoseView&, std::span<const double>, std::span<double>)>
+class PegContact : public ContactModel {
+ public:
+  const PluginDescriptor& descriptor() const final { return Model::static_descriptor(); }
+  bool exact_residual(const PoseView& pose, std::span<const double> parameters,
+                      std::span<double> residuals) const final {
+    return condition(pose, parameters, residuals);
+  }
+};
+
 }  // namespace contactid::peg
