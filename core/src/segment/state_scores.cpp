@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "chi2_acceptance.hpp"
+#include "contactid/segment/fixed_prior.hpp"
 #include "contactid/segment/state_rows.hpp"
 #include "contactid/solve/solve.hpp"
 #include "window_fits.hpp"
@@ -22,28 +23,7 @@ std::size_t expected_rows(const StateModel& state) {
   return rows;
 }
 
-struct Columns {
-  std::vector<Eigen::Index> fixed, free;
-  Eigen::VectorXd fixed_values;
-};
-
-Columns split_columns(const std::vector<std::string>& unknowns,
-                      const std::map<std::string, double>& fixed) {
-  Columns c;
-  std::vector<double> values;
-  for (std::size_t j = 0; j < unknowns.size(); ++j) {
-    auto it = fixed.find(unknowns[j]);
-    if (it != fixed.end()) {
-      c.fixed.push_back(static_cast<Eigen::Index>(j));
-      values.push_back(it->second);
-    } else {
-      c.free.push_back(static_cast<Eigen::Index>(j));
-    }
-  }
-  c.fixed_values =
-      Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
-  return c;
-}
+using Columns = FixedSplit;
 
 Eigen::MatrixXd columns_of(const Eigen::MatrixXd& A, const std::vector<Eigen::Index>& cols) {
   Eigen::MatrixXd out(A.rows(), static_cast<Eigen::Index>(cols.size()));
@@ -186,7 +166,7 @@ ReferenceFits reference_fits(const StateRows& rows, const FixedValues& fixed,
                              const ScoreSettings& settings) {
   const std::size_t n = rows.samples();
   if (n == 0) return {};
-  const Columns cols = split_columns(rows.unknowns, fixed.values);
+  const Columns cols = split_fixed(rows.unknowns, fixed, rows.unknowns.size());
   return compute_reference(columns_of(rows.A, cols.free), rows.b, columns_of(rows.A, cols.fixed),
                            rows.offset, cols, fitted_starts(n, settings),
                            std::min(settings.window, n));
@@ -230,19 +210,10 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   StateRows own_rows;
   if (!precomputed) own_rows = state_rows(state, poses);
   const StateRows& rows = precomputed ? precomputed->rows : own_rows;
-  const Columns cols = split_columns(rows.unknowns, fixed.values);
+  const Columns cols = split_fixed(rows.unknowns, fixed, rows.unknowns.size());
   Eigen::MatrixXd A_fixed = columns_of(rows.A, cols.fixed);
   const Eigen::VectorXd b = rows.b - A_fixed * cols.fixed_values;
   const auto nf = static_cast<Eigen::Index>(cols.fixed.size());
-  Eigen::MatrixXd C_fixed = Eigen::MatrixXd::Zero(nf, nf);
-  for (Eigen::Index a = 0; a < nf; ++a)
-    for (Eigen::Index c = 0; c < nf; ++c) {
-      const auto row =
-          fixed.covariance.find(rows.unknowns[static_cast<std::size_t>(cols.fixed[a])]);
-      if (row == fixed.covariance.end()) continue;
-      const auto it = row->second.find(rows.unknowns[static_cast<std::size_t>(cols.fixed[c])]);
-      if (it != row->second.end()) C_fixed(a, c) = it->second;
-    }
   const auto free_count = static_cast<Eigen::Index>(cols.free.size());
   Eigen::MatrixXd A_ext(rows.A.rows(), free_count + nf);
   A_ext.leftCols(free_count) = columns_of(rows.A, cols.free);
@@ -284,17 +255,9 @@ StateScores likelihood_scores(const StateModel& state, std::span<const PoseMatri
   }
 
   // The fixed values may move within their uncertainty: their deviations
-  // are unknowns of every window too, each tied to zero by a prior row
-  // L^-1 d = 0 (C_f = L L^T). Their error is shared by all samples, so it
-  // belongs in the fit, not in each sample's noise.
-  Eigen::MatrixXd prior;
-  if (nf > 0) {
-    Eigen::LLT<Eigen::MatrixXd> llt(C_fixed);
-    if (llt.info() == Eigen::Success && C_fixed.diagonal().minCoeff() > 0.0) {
-      prior = Eigen::MatrixXd::Zero(nf, free_count + nf);
-      prior.rightCols(nf) = llt.matrixL().solve(Eigen::MatrixXd::Identity(nf, nf));
-    }
-  }
+  // are unknowns of every window too, tied to zero by the prior rows
+  // (fixed_prior.hpp).
+  const Eigen::MatrixXd& prior = cols.prior;
   const Eigen::Index np = prior.rows();
   if (np > 0)
     A_ext.rightCols(np) = A_fixed;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "contactid/segment/fixed_prior.hpp"
 #include "contactid/stream/certified_fit.hpp"
 
 namespace contactid::stream {
@@ -36,37 +37,14 @@ CausalStateScorer::CausalStateScorer(const StateModel& state, const FixedValues&
   locals_ = layout.locals.size();
   for (const auto& c : state.contacts)
     expected_rows_ += static_cast<std::size_t>(c.rows_per_sample());
-  std::vector<double> values;
-  for (std::size_t j = 0; j < unknowns_.size(); ++j) {
-    const auto it = j < globals_ ? fixed.values.find(unknowns_[j]) : fixed.values.end();
-    if (it != fixed.values.end()) {
-      fixed_cols_.push_back(static_cast<Eigen::Index>(j));
-      values.push_back(it->second);
-    } else {
-      free_cols_.push_back(static_cast<Eigen::Index>(j));
-    }
-  }
-  fixed_values_ =
-      Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
-  const auto nf = static_cast<Eigen::Index>(fixed_cols_.size());
-  const auto nfree = static_cast<Eigen::Index>(free_cols_.size());
   // As likelihood_scores: the fixed values' deviations are unknowns of every
-  // window, tied to zero by prior rows L^-1 d = 0 (C_f = L L^T).
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(nf, nf);
-  for (Eigen::Index a = 0; a < nf; ++a)
-    for (Eigen::Index c = 0; c < nf; ++c) {
-      const auto row = fixed.covariance.find(unknowns_[static_cast<std::size_t>(fixed_cols_[a])]);
-      if (row == fixed.covariance.end()) continue;
-      const auto it = row->second.find(unknowns_[static_cast<std::size_t>(fixed_cols_[c])]);
-      if (it != row->second.end()) C(a, c) = it->second;
-    }
-  if (nf > 0) {
-    Eigen::LLT<Eigen::MatrixXd> llt(C);
-    if (llt.info() == Eigen::Success && C.diagonal().minCoeff() > 0.0) {
-      prior_ = Eigen::MatrixXd::Zero(nf, nfree + nf);
-      prior_.rightCols(nf) = llt.matrixL().solve(Eigen::MatrixXd::Identity(nf, nf));
-    }
-  }
+  // window, tied to zero by prior rows (fixed_prior.hpp).
+  FixedSplit split = split_fixed(unknowns_, fixed, globals_);
+  fixed_cols_ = std::move(split.fixed);
+  free_cols_ = std::move(split.free);
+  fixed_values_ = std::move(split.fixed_values);
+  prior_ = std::move(split.prior);
+  const auto nfree = static_cast<Eigen::Index>(free_cols_.size());
   const Eigen::Index scored = nfree + prior_.rows();
   prior_factor_ = window::RowFactor(scored);
   if (prior_.rows() > 0) prior_factor_.add_rows(prior_, Eigen::VectorXd::Zero(prior_.rows()), {});
