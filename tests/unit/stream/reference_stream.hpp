@@ -96,15 +96,12 @@ class Scorer {
     globals_ = layout.globals.size();
     for (const auto& c : state.contacts)
       expected_rows_ += static_cast<std::size_t>(c.rows_per_sample());
-    FixedSplit split = split_fixed(unknowns_, fixed, globals_);
-    fixed_cols_ = std::move(split.fixed);
-    free_cols_ = std::move(split.free);
-    fixed_values_ = std::move(split.fixed_values);
-    prior_ = std::move(split.prior);
-    const auto nfree = static_cast<Eigen::Index>(free_cols_.size());
-    const Eigen::Index scored = nfree + prior_.rows();
+    held_ = split_fixed(unknowns_, fixed, globals_);
+    const auto nfree = static_cast<Eigen::Index>(held_.free.size());
+    const Eigen::Index scored = nfree + held_.prior.rows();
     prior_factor_ = window::RowFactor(scored);
-    if (prior_.rows() > 0) prior_factor_.add_rows(prior_, Eigen::VectorXd::Zero(prior_.rows()), {});
+    if (held_.prior.rows() > 0)
+      prior_factor_.add_rows(held_.prior, Eigen::VectorXd::Zero(held_.prior.rows()), {});
     unweighted_ = window::SlidingWindowQR(nfree, settings.window, false);
     std::vector<std::size_t> lengths;
     for (std::size_t divisor : {1, 2, 4})
@@ -122,17 +119,17 @@ class Scorer {
         static_cast<double>(expected_rows_) * (log_kappa - 0.5 * shrink * settings_.residual_cap);
     const LinearSystem sys = rows_at(state_, pose);
     const Eigen::Index m = sys.rows();
-    const Eigen::MatrixXd A_free = columns_of(sys.A, free_cols_);
-    const Eigen::MatrixXd A_fixed = columns_of(sys.A, fixed_cols_);
-    const Eigen::VectorXd b = sys.b - A_fixed * fixed_values_;
+    const Eigen::MatrixXd A_free = columns_of(sys.A, held_.free);
+    const Eigen::MatrixXd A_fixed = columns_of(sys.A, held_.fixed);
+    const Eigen::VectorXd b = sys.b - A_fixed * held_.fixed_values;
     unweighted_.push(A_free, b, {});
     Eigen::VectorXd y(static_cast<Eigen::Index>(unknowns_.size()));
     {
       const window::WindowFit ref = window::fit_window(unweighted_.current());
-      for (std::size_t j = 0; j < fixed_cols_.size(); ++j)
-        y(fixed_cols_[j]) = fixed_values_(static_cast<Eigen::Index>(j));
-      for (std::size_t j = 0; j < free_cols_.size(); ++j)
-        y(free_cols_[j]) = ref.x.size() ? ref.x(static_cast<Eigen::Index>(j)) : 0.0;
+      for (std::size_t j = 0; j < held_.fixed.size(); ++j)
+        y(held_.fixed[j]) = held_.fixed_values(static_cast<Eigen::Index>(j));
+      for (std::size_t j = 0; j < held_.free.size(); ++j)
+        y(held_.free[j]) = ref.x.size() ? ref.x(static_cast<Eigen::Index>(j)) : 0.0;
     }
     stream::CausalScore out;
     Aw_.resize(0, static_cast<Eigen::Index>(unknowns_.size()));
@@ -150,11 +147,11 @@ class Scorer {
       }
     }
     if (out.usable) {
-      const Eigen::MatrixXd Aw_fixed = columns_of(Aw_, fixed_cols_);
-      A_scored.resize(m, static_cast<Eigen::Index>(free_cols_.size()) + prior_.rows());
-      A_scored.leftCols(static_cast<Eigen::Index>(free_cols_.size())) = columns_of(Aw_, free_cols_);
-      if (prior_.rows() > 0) A_scored.rightCols(prior_.rows()) = Aw_fixed;
-      b_scored = bw_ - Aw_fixed * fixed_values_;
+      const Eigen::MatrixXd Aw_fixed = columns_of(Aw_, held_.fixed);
+      A_scored.resize(m, static_cast<Eigen::Index>(held_.free.size()) + held_.prior.rows());
+      A_scored.leftCols(static_cast<Eigen::Index>(held_.free.size())) = columns_of(Aw_, held_.free);
+      if (held_.prior.rows() > 0) A_scored.rightCols(held_.prior.rows()) = Aw_fixed;
+      b_scored = bw_ - Aw_fixed * held_.fixed_values;
     } else {
       Aw_.resize(0, static_cast<Eigen::Index>(unknowns_.size()));
       bw_.resize(0);
@@ -168,7 +165,7 @@ class Scorer {
     double best_per_dof = std::numeric_limits<double>::infinity(), used = 0.0, dof = 0.0;
     for (auto& w : whitened_) {
       const window::RowFactor* factor = &w.current();
-      if (prior_.rows() > 0) {
+      if (held_.prior.rows() > 0) {
         with_prior_ = *factor;
         with_prior_.merge(prior_factor_);
         factor = &with_prior_;
@@ -207,9 +204,7 @@ class Scorer {
   ScoreSettings settings_;
   std::vector<std::string> unknowns_;
   std::size_t globals_ = 0;
-  std::vector<Eigen::Index> fixed_cols_, free_cols_;
-  Eigen::VectorXd fixed_values_;
-  Eigen::MatrixXd prior_;
+  FixedSplit held_;
   window::RowFactor prior_factor_;
   std::size_t expected_rows_ = 0;
   window::SlidingWindowQR unweighted_;
