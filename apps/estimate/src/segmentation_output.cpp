@@ -86,6 +86,7 @@ json segmentation_json(const SegmentationOutcome& outcome, SegmentationMethod me
               {"cycled", outcome.cycled},
               {"chosen_iteration", outcome.chosen_iteration},
               {"proposal_support_samples", outcome.proposal_support_samples},
+              {"onsets_moved", outcome.onsets_moved},
               {"window_stride", stride},
               {"window_fits", window_fits(outcome, poses, std::max<std::size_t>(stride, 1))}};
   json out = {{"segmentation", seg}};

@@ -58,15 +58,14 @@ ExactConditionScorer::ExactConditionScorer(const StateModel& state, const FixedV
   known_ = true;
 }
 
-double ExactConditionScorer::score(const PoseMatrix& pose, double* residual_std,
-                                   unsigned char* accepted) const {
-  if (!known_ || pose.excluded) return worst_;
+bool ExactConditionScorer::whitened(const PoseMatrix& pose, Eigen::VectorXd& e) const {
+  if (!known_ || pose.excluded) return false;
   const auto at = [&](const PoseMatrix& where, const Eigen::VectorXd& v, Eigen::VectorXd& out) {
     out.resize(residuals_);
     return refinement::exact_residuals(state_, slots_, where, v.data(), out.data());
   };
   Eigen::VectorXd r, plus, minus;
-  if (!at(pose, values_, r)) return worst_;
+  if (!at(pose, values_, r)) return false;
   const refinement::NoisyFunction along = [&](const Eigen::Matrix<double, 6, 1>& u,
                                               Eigen::VectorXd& value) {
     return at(moved_along(pose, factor_ * u), values_, value);
@@ -74,8 +73,7 @@ double ExactConditionScorer::score(const PoseMatrix& pose, double* residual_std,
   std::array<bool, 6> moves{};
   for (int k = 0; k < 6; ++k) moves[static_cast<std::size_t>(k)] = factor_(k, k) > 0.0;
   refinement::NoiseMoments moments;
-  if (!refinement::noise_moments(along, moves, refinement::kNoiseMomentStep, moments))
-    return worst_;
+  if (!refinement::noise_moments(along, moves, refinement::kNoiseMomentStep, moments)) return false;
   Eigen::MatrixXd J(residuals_, values_.size());
   Eigen::VectorXd moved = values_;
   for (Eigen::Index j = 0; j < values_.size(); ++j) {
@@ -85,14 +83,21 @@ double ExactConditionScorer::score(const PoseMatrix& pose, double* residual_std,
     moved(j) = values_(j) - h;
     const bool down = at(pose, moved, minus);
     moved(j) = values_(j);
-    if (!up || !down) return worst_;
+    if (!up || !down) return false;
     J.col(j) = (plus - minus) / (2.0 * h);
   }
   const Eigen::MatrixXd C =
       moments.first_order + moments.second_order + J * values_covariance_ * J.transpose();
   const Eigen::LLT<Eigen::MatrixXd> llt(C);
-  if (llt.info() != Eigen::Success || !(C.diagonal().minCoeff() > 0.0)) return worst_;
-  const Eigen::VectorXd e = llt.matrixL().solve(r - moments.shift);
+  if (llt.info() != Eigen::Success || !(C.diagonal().minCoeff() > 0.0)) return false;
+  e = llt.matrixL().solve(r - moments.shift);
+  return true;
+}
+
+double ExactConditionScorer::score(const PoseMatrix& pose, double* residual_std,
+                                   unsigned char* accepted) const {
+  Eigen::VectorXd e;
+  if (!whitened(pose, e)) return worst_;
   double score = 0.0;
   for (Eigen::Index k = 0; k < residuals_; ++k)
     score += log_kappa_ - 0.5 * shrink_ * std::min(e(k) * e(k), cap_);
@@ -100,6 +105,17 @@ double ExactConditionScorer::score(const PoseMatrix& pose, double* residual_std,
   if (accepted)
     *accepted = e.squaredNorm() <= chi2_quantile(static_cast<double>(residuals_), kAcceptanceZ);
   return score;
+}
+
+FixedValues exact_parameter_values(const StateModel& state, const EstimationResult& estimate) {
+  FixedValues fixed;
+  for (const auto& name : state.exact_parameters()) {
+    const auto it = estimate.parameters.find(name);
+    if (it == estimate.parameters.end() || !std::isfinite(it->second.value)) continue;
+    fixed.values[name] = it->second.value;
+    fixed.covariance[name][name] = it->second.std * it->second.std;
+  }
+  return fixed;
 }
 
 StateScores exact_condition_scores(const StateModel& state, std::span<const PoseMatrix> poses,

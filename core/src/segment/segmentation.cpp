@@ -9,6 +9,7 @@
 #include "contactid/parallel/parallel_for.hpp"
 #include "contactid/segment/boundary_placement.hpp"
 #include "contactid/segment/exact_scores.hpp"
+#include "contactid/segment/onset_placement.hpp"
 #include "contactid/solve/solve.hpp"
 #include "contactid/task/sample_durations.hpp"
 
@@ -72,12 +73,7 @@ std::vector<FixedValues> known_globals(const SegmentationSetup& setup,
   for (std::size_t s = 0; s < setup.states.size(); ++s) {
     const StateModel& state = setup.states[s];
     if (by_exact[s]) {
-      for (const auto& name : state.exact_parameters()) {
-        const auto it = estimate.parameters.find(name);
-        if (it == estimate.parameters.end() || !std::isfinite(it->second.value)) continue;
-        fixed[s].values[name] = it->second.value;
-        fixed[s].covariance[name][name] = it->second.std * it->second.std;
-      }
+      fixed[s] = exact_parameter_values(state, estimate);
       continue;
     }
     const StateEstimate* own = nullptr;
@@ -303,6 +299,7 @@ SegmentationSetup segmentation_setup(const TaskConfig& task, std::vector<StateMo
   setup.boundaries = s.boundaries;
   setup.max_iterations = s.max_iterations;
   setup.proposal_support_windows = s.proposal_support_windows;
+  setup.onsets.reach_seconds = s.onset_reach_seconds;
   if (task.noise) setup.noise = PoseNoise{task.noise->position_std, task.noise->orientation_std, 0};
   setup.estimation = std::move(estimation);
   return setup;
@@ -353,6 +350,7 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
   std::vector<Eigen::MatrixXd> chosen_scores;                  // of out.chosen_iteration
   std::vector<std::vector<std::size_t>> chosen_paths;          // its decoded state indices
   double best_likelihood = -std::numeric_limits<double>::infinity();
+  EstimationResult last_estimate;  // the loop's latest, for the onsets
   const std::size_t rounds = paper ? 1 : std::max<std::size_t>(setup.max_iterations, 1);
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<std::vector<std::string>> labels(poses.size());
@@ -436,7 +434,8 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
       auto r = runs(k, poses[k], labels[k]);
       segments.insert(segments.end(), r.begin(), r.end());
     }
-    fixed = known_globals(setup, estimate_segments(setup.states, poses, segments, inner), by_exact);
+    last_estimate = estimate_segments(setup.states, poses, segments, inner);
+    fixed = known_globals(setup, last_estimate, by_exact);
     history.push_back(std::move(labels));
   }
   out.converged = out.converged || paper;
@@ -453,6 +452,13 @@ SegmentationOutcome segment_and_estimate(const SegmentationSetup& setup,
                                                              out.posteriors[k], setup.network))
         out.states[k][i++] = setup.network.states[s];
   }
+  if (!paper && setup.onsets.reach_seconds > 0.0 && !last_estimate.parameters.empty())
+    for (std::size_t k = 0; k < out.states.size(); ++k) {
+      std::size_t moved = 0;
+      out.states[k] = place_onsets(out.states[k], poses[k], setup.states, setup.network,
+                                   last_estimate, out.noise, setup.scores, setup.onsets, &moved);
+      out.onsets_moved += moved;
+    }
   for (std::size_t k = 0; k < out.states.size(); ++k) {
     auto r = runs(k, poses[k], out.states[k]);
     out.segments.insert(out.segments.end(), r.begin(), r.end());

@@ -18,8 +18,10 @@ std::size_t samples_in(double seconds, double period, std::size_t at_least) {
 
 }  // namespace
 
-std::optional<double> median_step(const Trajectory& input) {
-  const auto& samples = input.samples;
+namespace {
+
+template <class Samples>
+std::optional<double> median_step_of(const Samples& samples) {
   if (samples.size() < 2) return std::nullopt;
   std::vector<double> steps;
   steps.reserve(samples.size() - 1);
@@ -27,6 +29,14 @@ std::optional<double> median_step(const Trajectory& input) {
   auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
   std::nth_element(steps.begin(), mid, steps.end());
   return *mid;
+}
+
+}  // namespace
+
+std::optional<double> median_step(const Trajectory& input) { return median_step_of(input.samples); }
+
+std::optional<double> median_step(std::span<const PoseMatrix> poses) {
+  return median_step_of(poses);
 }
 
 double common_sample_period(const std::vector<Trajectory>& inputs) {

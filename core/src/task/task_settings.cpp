@@ -176,6 +176,7 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
                                                 "residual_cap",
                                                 "lift_off_cost",
                                                 "boundaries",
+                                                "onset_reach_seconds",
                                                 "max_iterations",
                                                 "proposal_support_windows"};
   std::map<std::string, std::size_t> line_of;
@@ -205,6 +206,10 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
       if (auto v = read_ranged(
               ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
         out.lift_off_cost = *v;
+    } else if (e.key == "onset_reach_seconds") {
+      if (auto v = read_ranged(
+              ctx, e, [](double x) { return x >= 0.0 && std::isfinite(x); }, "must be at least 0"))
+        out.onset_reach_seconds = *v;
     } else if (e.key == "boundaries") {
       if (auto i = read_choice(ctx, e.value, e.line, e.path, kBoundaryRules))
         out.boundaries = static_cast<BoundaryRule>(*i);

@@ -49,7 +49,7 @@ TEST(TaskSyntax, UnknownKeyInSegmentationSuggests) {
                  "window_stride_seconds, alignment, r2_threshold, "
                  "condition_limit, estimator, min_segment_samples, min_segment_seconds, "
                  "switch_penalty, switch_penalty_rate, outlier_scale, residual_cap, lift_off_cost, "
-                 "boundaries, max_iterations, proposal_support_windows)");
+                 "boundaries, onset_reach_seconds, max_iterations, proposal_support_windows)");
   EXPECT_EQ(test::problem_count(f->what), 1u);
 }
 

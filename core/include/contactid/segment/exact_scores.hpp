@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "contactid/closure/state_system.hpp"
+#include "contactid/estimate/labelled_estimation.hpp"
 #include "contactid/segment/pose_noise.hpp"
 #include "contactid/segment/state_scores.hpp"
 
@@ -40,6 +41,14 @@ class ExactConditionScorer {
   double score(const PoseMatrix& pose, double* residual_std = nullptr,
                unsigned char* accepted = nullptr) const;
 
+  /// The sample's residuals whitened as above, r less the noise's mean
+  /// shift through the inverse factor of their covariance; false where the
+  /// score is the worst one (a condition undefined, a value not known, an
+  /// excluded sample).
+  bool whitened(const PoseMatrix& pose, Eigen::VectorXd& e) const;
+
+  Eigen::Index residuals() const { return residuals_; }
+
  private:
   StateModel state_;                             // a copy: a copied stream engine keeps whole
   std::vector<std::vector<std::size_t>> slots_;  ///< per contact: into the values
@@ -50,6 +59,11 @@ class ExactConditionScorer {
   Eigen::Matrix<double, 6, 6> factor_;
   double log_kappa_, shrink_, cap_, worst_;
 };
+
+/// The values of the parameters `state`'s exact conditions read, as
+/// `estimate` gives them, each with its variance alone (the estimates'
+/// cross-covariances are not kept); those not estimated are left out.
+FixedValues exact_parameter_values(const StateModel& state, const EstimationResult& estimate);
 
 /// Scores over an input. Window diagnostics: residual_std and accepted as
 /// ExactConditionScorer::score gives them; r2 and condition are NaN (there

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "contactid/estimate/labelled_estimation.hpp"
+#include "contactid/segment/onset_placement.hpp"
 #include "contactid/segment/state_decoder.hpp"
 #include "contactid/segment/state_scores.hpp"
 #include "contactid/task/task_config.hpp"
@@ -37,6 +38,10 @@ struct SegmentationSetup {
   /// The start's support is summed over at most this many windows of
   /// samples (SegmentationSettings::proposal_support_windows); 0: all.
   std::size_t proposal_support_windows = 200;
+  /// Likelihood method: the changes between free and a contact moved to
+  /// the onset of the contact's failure (onset_placement.hpp), after the
+  /// boundaries' rule.
+  OnsetSettings onsets;
   std::optional<PoseNoise> noise;  ///< configured; estimated from the data when absent
   EstimationOptions estimation;    ///< for the estimates inside the loop and the final one;
                                    ///< its `threads` also run the scoring
@@ -78,7 +83,8 @@ struct SegmentationOutcome {
   bool noise_estimated = false;
   /// The samples the start's proposals were scored over, of all the inputs'.
   std::size_t proposal_support_samples = 0;
-  EstimationResult estimate;  ///< two-pass estimate on the final segmentation
+  std::size_t onsets_moved = 0;  ///< changes place_onsets moved, over the inputs
+  EstimationResult estimate;     ///< two-pass estimate on the final segmentation
 };
 
 /// Throws NotIdentifiable when the noise must be estimated and the inputs

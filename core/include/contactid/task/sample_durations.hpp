@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ namespace contactid {
 /// The median step of t, in seconds: the recording period, unaffected by
 /// gaps and by jitter. nullopt for fewer than 2 samples.
 std::optional<double> median_step(const Trajectory& input);
+std::optional<double> median_step(std::span<const PoseMatrix> poses);
 
 /// The one sampling period of several inputs (trials of one task). Throws
 /// InputError naming both inputs when two periods differ by more than 5%:

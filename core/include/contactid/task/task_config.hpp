@@ -124,6 +124,10 @@ struct SegmentationSettings {
   /// (DecoderNetwork::lift_off_cost); likelihood method only. >= 0 and
   /// finite; a large value (1e9) turns the lift-off off.
   double lift_off_cost = 3.0;
+  /// Likelihood method: how far (seconds) a change between free and a
+  /// contact may move to where the contact's exact condition began to fail
+  /// (`onset_reach_seconds`, segment/onset_placement.hpp); 0: off. >= 0.
+  double onset_reach_seconds = 0.4;
   /// Likelihood method: where a change of state goes (`boundaries`).
   BoundaryRule boundaries = BoundaryRule::posterior_median;
   std::size_t max_iterations = 10;  ///< segmentation-estimation rounds, >= 1
