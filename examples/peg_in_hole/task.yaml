@@ -44,7 +44,7 @@ segmentation:                   # which state each sample is in (docs/segmentati
   residual_cap: 25.0            # cap on a row's squared normalised residual (outliers)
   lift_off_cost: 3.0            # cost per sample of a contact lost for a moment (a bounce); 1e9: off
   boundaries: posterior_median  # posterior_median | most_likely: where a change of state goes
-  onset_reach_seconds: 0.4      # move free <-> contact changes to the fitted onset of the contact's failure, this far; 0: off
+  onset_reach_seconds: 0.4      # move a free -> contact change to the onset fitted to the contact's residuals, this far (s); 0: off
   max_iterations: 10            # segmentation-estimation rounds
   proposal_support_windows: 200 # the loop's start is scored on at most this many windows of samples; 0: all
   r2_threshold: 0.99            # paper method: R^2 acceptance (paper: 0.99)
