@@ -117,6 +117,13 @@ void print_segmentation_summary(std::ostream& out, const SegmentationOutcome& ou
                   outcome.proposal_support_samples, total);
     out << line;
   }
+  if (outcome.onsets_moved > 0) {
+    std::snprintf(line, sizeof line,
+                  "  %zu change(s) from free to a contact moved to the contact's fitted onset "
+                  "(segmentation.onset_reach_seconds)\n",
+                  outcome.onsets_moved);
+    out << line;
+  }
   if (!agreement) return;
   std::snprintf(line, sizeof line,
                 "agreement with the label column: %.2f%% of %zu samples, %.2f%% of those labelled "

@@ -249,6 +249,14 @@ TEST(EstimateCli, AutomaticSegmentationOfTheExampleAgreesWithItsLabels) {
   EXPECT_EQ(j["segmentation"]["method"], "likelihood");
   EXPECT_EQ(j["segmentation"]["boundaries"], "posterior_median");
   EXPECT_TRUE(j["segmentation"]["converged"].get<bool>());
+  // Three touch-downs, each moved at most once; the summary says how many.
+  const auto moved = j["segmentation"]["onsets_moved"].get<std::size_t>();
+  EXPECT_LE(moved, 3u);
+  if (moved > 0) {
+    EXPECT_NE(r.out.find("  " + std::to_string(moved) + " change(s) from free to a contact moved"),
+              std::string::npos)
+        << r.out;
+  }
   EXPECT_GE(j["agreement"]["per_sample_in_contact"].get<double>(), 0.97);
   EXPECT_EQ(j["agreement"]["boundaries"].size(), 12u);  // three insertions, four changes each
   for (const auto& b : j["agreement"]["boundaries"]) {
