@@ -208,7 +208,7 @@ void read_segmentation(Context& ctx, const Entry& section, SegmentationSettings&
         out.lift_off_cost = *v;
     } else if (e.key == "onset_reach_seconds") {
       if (auto v = read_ranged(
-              ctx, e, [](double x) { return x >= 0.0 && std::isfinite(x); }, "must be at least 0"))
+              ctx, e, [](double x) { return x >= 0.0; }, "must be at least 0"))
         out.onset_reach_seconds = *v;
     } else if (e.key == "boundaries") {
       if (auto i = read_choice(ctx, e.value, e.line, e.path, kBoundaryRules))

@@ -71,6 +71,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "segmentation.lift_off_cost: must be at least 0 (got -1)"},
         BadLine{"lift_off_cost: 3.0", "lift_off_cost: .inf",
                 "segmentation.lift_off_cost: expected a finite number, got '.inf'"},
+        BadLine{"onset_reach_seconds: 0.4", "onset_reach_seconds: -0.1",
+                "segmentation.onset_reach_seconds: must be at least 0 (got -0.1)"},
+        BadLine{"onset_reach_seconds: 0.4", "onset_reach_seconds: .nan",
+                "segmentation.onset_reach_seconds: expected a finite number, got '.nan'"},
         BadLine{"boundaries: posterior_median", "boundaries: viterbi",
                 "segmentation.boundaries: expected one of posterior_median, most_likely, got "
                 "'viterbi'"},
