@@ -1,16 +1,15 @@
-// Where a contact that was left from rest stopped holding. The peg leaves a
-// contact with a smooth start (zero velocity, and for a minimum-jerk motion
-// zero acceleration), so the contact's exact condition fails at first only
-// as the square or the cube of the time since: 0.1 s after the peg left the
-// hole the failure is about one noise std at 0.05 mm, and the decoder, which
-// weighs each sample on its own, ends the contact 2-7 samples late
-// (docs/accuracy.md, "What the poses can tell at a boundary"). The samples
-// after it, where the failure has grown, still say when it began: fitted
-// with a hinge, zero up to the onset t0 and a polynomial in (t - t0) without
-// a constant or linear term after it, the failure extrapolates back to t0.
-// The same holds mirrored where a contact is reached from rest, and that is
-// where it is used: the peg comes down onto the surface at rest, and a
-// bounce in the first samples of c1 made the decoder start c1 after it.
+// Where a contact began. The peg comes down onto the surface from rest
+// (zero velocity, and for a minimum-jerk motion zero acceleration), so
+// before the touch-down the contact's exact condition fails only as the
+// square or the cube of the time to it, and the decoder, which weighs each
+// sample on its own, places the change where that failure leaves the noise,
+// or after a bounce in the first samples of c1 (docs/accuracy.md, "Where a
+// contact begins"). The samples before the change, where the failure has
+// grown, still say when it ended: fitted with a hinge, a constant from the
+// onset t0 on and the constant plus a polynomial in (t0 - t) with no
+// constant or linear term before it, the failure extrapolates to t0. The fit works mirrored too (a
+// contact left from rest, OnsetSide::leaving), but there it placed the changes later than the
+// decoder, so place_onsets moves only free -> contact changes.
 #pragma once
 
 #include <Eigen/Core>
@@ -65,12 +64,15 @@ struct OnsetSettings {
 /// free to a contact state whose contacts all have exact conditions moved
 /// to its fitted onset (fit_onset, `reaching`; candidate onsets a quarter
 /// sample apart, one a sample apart where that would be more than ~400),
-/// the conditions evaluated at `estimate`'s parameters and whitened by
-/// `noise` as the exact scores do (ExactConditionScorer). Changes to free
-/// stay: where the peg leaves a contact the failure of its condition did
-/// not extrapolate (docs/accuracy.md, "Where a contact begins"). No run
-/// becomes shorter than network.min_duration, and a change stays where it
-/// is when a parameter the conditions read is not estimated. Returns how
+/// the conditions evaluated at `estimate`'s parameters (their values only)
+/// and whitened by `noise` as the exact scores do (ExactConditionScorer),
+/// the free side read only as far as the failure stays under 30 noise stds.
+/// Changes to free stay (above). A change also stays where it is when the
+/// hinge's growth explains less than 25 noise variances beyond c0 alone (the
+/// approach not seen), when the hinge leaves more than 3 per residual (the
+/// contact does not hold at these estimates), when a parameter the
+/// conditions read is not estimated, or when a run would become shorter than
+/// network.min_duration. Returns how
 /// many changes moved in `moved` when given. \throw std::invalid_argument
 /// when labels and poses differ in length.
 std::vector<std::string> place_onsets(const std::vector<std::string>& labels,

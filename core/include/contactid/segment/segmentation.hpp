@@ -38,8 +38,8 @@ struct SegmentationSetup {
   /// The start's support is summed over at most this many windows of
   /// samples (SegmentationSettings::proposal_support_windows); 0: all.
   std::size_t proposal_support_windows = 200;
-  /// Likelihood method: the changes between free and a contact moved to
-  /// the onset of the contact's failure (onset_placement.hpp), after the
+  /// Likelihood method: the changes from free to a contact moved to the
+  /// onset of the contact's failure (onset_placement.hpp), after the
   /// boundaries' rule.
   OnsetSettings onsets;
   std::optional<PoseNoise> noise;  ///< configured; estimated from the data when absent
