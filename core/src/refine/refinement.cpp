@@ -230,6 +230,36 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
                            const RefinementOptions& options, const refinement::TiltModel& tilt,
                            std::map<std::string, double>* solved = nullptr);
 
+// A circle whose centre or radius the refinement knows only to more than
+// this share of the radius is not pinned by the points. Through one heading
+// the points can pass the condition limit just (condition number 5e3-8e3)
+// and the centre's coordinate along the rim's tangent then comes out with a
+// std of about the radius itself, where the two-pass circle fit, from the
+// peg's lean towards the centre, gave micrometres (4 of 500 seeds of the
+// single insertion, scripts/automatic_accuracy.py). Pinned circles are far
+// from it: a std of at most 1% of the radius through three headings at
+// 0.1 mm, 2e-6 of it through one heading on exact poses.
+constexpr double kCircleStdOverRadius = 0.1;
+
+// Why the refined circle is not pinned; empty when it is.
+std::string circle_not_pinned(const RefinementResult& result, const EstimationResult& start,
+                              const RefinementOptions& options) {
+  const auto radius = start.parameters.find(options.circle_radius);
+  if (radius == start.parameters.end() || !(radius->second.value > 0.0)) return {};
+  for (const std::string* name :
+       {&options.circle_center_x, &options.circle_center_y, &options.circle_radius}) {
+    const auto refined = result.parameters.find(*name);
+    const double std = refined == result.parameters.end() ? std::numeric_limits<double>::infinity()
+                                                          : refined->second.std;
+    if (std <= kCircleStdOverRadius * radius->second.value) continue;
+    std::ostringstream out;
+    out << std::setprecision(3) << "not pinned: " << *name << " std " << std << " m, more than "
+        << kCircleStdOverRadius << " of the radius";
+    return out.str();
+  }
+  return {};
+}
+
 // When the points do not pin a circle (one insertion from one heading: two
 // clusters), the rest can still be refined with the points free; the circle's
 // parameters then keep their two-pass values, and the notes say why.
@@ -464,6 +494,9 @@ RefinementResult refine_at(const std::vector<StateModel>& states,
     }
     result.parameters[problem.blocks[b].name] = p;
   }
+  if (problem.circle)
+    if (const std::string loose = circle_not_pinned(result, start, options); !loose.empty())
+      return without_circle(states, poses, start, noise, options, tilt, loose);
   if (instrumented) {
     // How far the instruments moved the answer: a few std means least
     // squares was biased here (weak excitation).

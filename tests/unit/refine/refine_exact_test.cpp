@@ -1,6 +1,7 @@
 // The refinement on exact simulated poses: it recovers the truth from a start
 // that is off, its ceres::Covariance equals the from-scratch Cramér-Rao
-// bound, data that cannot pin the circle falls back to free points, and bad
+// bound, data that cannot pin the circle (by the condition number or by the
+// circle's own std) falls back to free points, and bad
 // input is refused.
 #include <gtest/gtest.h>
 
@@ -82,6 +83,38 @@ TEST(RefineExact, OneInsertionFromOneHeadingRefinesWithTheRimPointsFree) {
   for (const char* name : {"peg_radius", "peg_length", "surface_height"}) {
     ASSERT_TRUE(r.parameters.count(name)) << name;
     EXPECT_NEAR(r.parameters.at(name).value, truth(sim, name), 1e-9) << name;
+  }
+}
+
+// Under the condition limit the points can still leave the circle loose:
+// through one heading at the simulator's noise the centre's coordinate along
+// the rim's tangent can come out with a std of about the radius, where the
+// two-pass circle fit gave micrometres. Labelled seeds 70, 147 and 233 of
+// 1-300 do so; the std alone then sends the circle back to its two-pass
+// values. Three headings of the same noise seed pin it.
+TEST(RefineExact, ACircleThePointsDoNotPinKeepsItsTwoPassValues) {
+  for (const int insertions : {1, 3}) {
+    sim::SimConfig c = exact_config(insertions);
+    c.position_noise = 0.05e-3;
+    c.orientation_noise = 0.05 * sim::kDeg;
+    c.seed = 147;
+    const RefinedRun run = refined_run(c, default_noise());
+    ASSERT_TRUE(run.refined.identifiable) << run.refined.reason;
+    const std::string note = run.refined.notes.empty() ? "" : run.refined.notes.front();
+    EXPECT_EQ(note.find("not pinned: hole_center_y std") != std::string::npos, insertions == 1)
+        << insertions << " insertions: " << note;
+    const double radius = truth(run.sim, "hole_radius");
+    if (insertions == 1) {
+      EXPECT_LT(run.refined.condition_number, 1e4);  // the limit did not catch it
+      for (const char* name : {"hole_center_x", "hole_center_y", "hole_radius"})
+        EXPECT_FALSE(run.refined.parameters.count(name)) << name;
+      EXPECT_LT(run.two_pass.parameters.at("hole_center_y").std, 0.01 * radius);
+    } else {
+      for (const char* name : {"hole_center_x", "hole_center_y", "hole_radius"}) {
+        ASSERT_TRUE(run.refined.parameters.count(name)) << name;
+        EXPECT_LT(run.refined.parameters.at(name).std, 0.01 * radius) << name;
+      }
+    }
   }
 }
 
