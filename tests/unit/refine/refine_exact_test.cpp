@@ -105,7 +105,8 @@ TEST(RefineExact, ACircleThePointsDoNotPinKeepsItsTwoPassValues) {
         << insertions << " insertions: " << note;
     const double radius = truth(run.sim, "hole_radius");
     if (insertions == 1) {
-      EXPECT_LT(run.refined.condition_number, 1e4);  // the limit did not catch it
+      // The condition limit let the circle through: its note would say so.
+      EXPECT_EQ(note.find("not identifiable: condition number"), std::string::npos) << note;
       for (const char* name : {"hole_center_x", "hole_center_y", "hole_radius"})
         EXPECT_FALSE(run.refined.parameters.count(name)) << name;
       EXPECT_LT(run.two_pass.parameters.at("hole_center_y").std, 0.01 * radius);
