@@ -7,9 +7,12 @@
 // contact begins"). The samples before the change, where the failure has
 // grown, still say when it ended: fitted with a hinge, a constant from the
 // onset t0 on and the constant plus a polynomial in (t0 - t) with no
-// constant or linear term before it, the failure extrapolates to t0. The fit works mirrored too (a
-// contact left from rest, OnsetSide::leaving), but there it placed the changes later than the
-// decoder, so place_onsets moves only free -> contact changes.
+// constant or linear term before it, the failure extrapolates to t0. The
+// fit works mirrored too (a contact left from rest, OnsetSide::leaving), but
+// there it placed the changes later than the decoder; at changes between
+// contact states, fitted to the contacts the later state adds, it moved
+// c2 -> c23 late and c1 -> c2 early (docs/accuracy.md). So place_onsets
+// moves only free -> contact changes.
 #pragma once
 
 #include <Eigen/Core>
